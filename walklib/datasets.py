@@ -1,0 +1,395 @@
+"""Human walking data and published model output for uneven-terrain walking.
+
+The data are the supplementary Datasets S1 (model) and S2 (human) of
+O. Darici and A. D. Kuo, "Humans plan for the near future to walk economically
+on uneven terrain", PNAS 2023, from the GitHub repository
+``kuo-lab/uneventerrainexperiment`` (commit ``cbae7cd``). They are licensed
+under Creative Commons Attribution 4.0 (CC BY 4.0): anything that shows or
+redistributes them must credit *O. Darici and A. D. Kuo,
+kuo-lab/uneventerrainexperiment*. The files are not shipped with walklib.
+
+Where the files come from, checked in this order at every call:
+
+1. the folder named by the environment variable ``WALKLIB_DATA_DIR``;
+2. otherwise a download with pooch from ``WALKLIB_DATA_URL`` (default: the
+   repository pinned at commit ``cbae7cd``) into ``WALKLIB_CACHE_DIR``
+   (default: ``pooch.os_cache("walklib")``).
+
+Every file, local or downloaded, must match its SHA-256 in :data:`SHA256`;
+any problem raises :class:`DataError` with a message saying what to do.
+
+Conventions of the tables returned here: ``terrain`` uses the paper's names
+(:data:`TERRAINS`; the level controls are ``control1``-``control3``),
+``subject`` is 1-based within an experimental set, and step index ``i`` is 0
+at the first uneven footfall (the row whose time is 0 in the files).
+"""
+import functools
+import hashlib
+import os
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pooch
+import scipy.io
+
+__all__ = ["DataError", "SHA256", "TERRAINS", "CONTROLS", "SET_OF", "FIELD_NAMES",
+           "data_path", "load_human", "load_trials", "load_walking_times",
+           "load_published_model", "load_published_nominal", "human_matrix"]
+
+COMMIT = "cbae7cd827875d98609f25f68ec999a7e71a9ec5"
+DEFAULT_URL = f"https://raw.githubusercontent.com/kuo-lab/uneventerrainexperiment/{COMMIT}"
+G, LEG = 9.81, 1.0  # m/s^2 and m: the values that turn the model's times into seconds
+
+# From SHA256SUMS of the data folder (kuo-lab/uneventerrainexperiment at commit cbae7cd).
+SHA256 = {
+    "dataAvgStochasticNew.mat": "0e7c923fdc7e4e99d90be5eb21d524d853c576778d63634e659349e68e4de9dd",
+    "dataStatsHallwayWalkingNew.mat": "9b89f639bdccc43fad0a81510e8e1ad7a365b804e3e366420bffffa5b103c233",
+    "humanAllSpeeds.mat": "dfd42d72e05ade59560c4a504bd828d5096d77b54ad649c9c7c5323fba7e4a60",
+    "humanData.mat": "99ba1b19e6517aabc6d7bf91522a14da27d954f8bef11be206bda7f7b2e783c2",
+    "modelAllSpeedsmatch.mat": "a380ae5af2bc0a2c64ec7a265606ed7681e525f26e40212cca9f69718670f395",
+    "modelData.mat": "df08aa33d0ea9d4cef83e8206852e99100c37d278ee1dca95d9f696566ef4ce9",
+    "modelNominalVals.mat": "3e86db997917dfbec456d73d68d279136dd89ead07b5f033886a43c15ed60573",
+}
+
+TERRAINS = ("U", "D", "UD", "D&UD", "P", "C1", "C2")
+CONTROLS = ("control1", "control2", "control3")
+SET_OF = {"U": 1, "D": 1, "UD": 1, "D&UD": 1, "control1": 1,
+          "P": 2, "control2": 2, "C1": 3, "C2": 3, "control3": 3}
+
+_HALL, _STOCH = "dataStatsHallwayWalkingNew", "dataAvgStochasticNew"
+# Paper name -> field names in each file (data README table). "trials" is the
+# struct path inside dataStatsHallwayWalkingNew.mat / dataAvgStochasticNew.mat;
+# "model" is the modelData.mat field (the model has one level run, "level").
+FIELD_NAMES = {
+    "U": dict(human="oU", all_speeds="oU", trials=(_HALL, "oU_noConstraintWithLabel"), model="oU"),
+    "D": dict(human="oD", all_speeds="oD", trials=(_HALL, "oD_noConstraintWithLabel"), model="oD"),
+    "UD": dict(human="UnD", all_speeds="UnD", trials=(_HALL, "UnD_noConstraintWithLabel"), model="UnD"),
+    "D&UD": dict(human="DnUD", all_speeds="oD2FFsBump",
+                 trials=(_HALL, "oD2FFsBump_noConstraintWithLabel"), model="DnUD"),
+    "P": dict(human="pyramid", all_speeds="pyramid", trials=(_STOCH, "pyramid", "pyramid"),
+              model="pyramid"),
+    "C1": dict(human="C1", all_speeds="longUnevenA", trials=(_STOCH, "longUneven", "longUnevenA"),
+               model="C1"),
+    "C2": dict(human="C2", all_speeds="longUnevenB", trials=(_STOCH, "longUneven", "longUnevenB"),
+               model="C2"),
+    "control1": dict(human="controlSimple", all_speeds="simpleNormal",
+                     trials=(_HALL, "Normal_NoConstraint"), model="controlSimple"),
+    "control2": dict(human="controlPyramid", all_speeds="pyramidNormal",
+                     trials=(_STOCH, "pyramid", "Normal"), model=None),
+    "control3": dict(human="controlComplex", all_speeds="longUnevenNormal",
+                     trials=(_STOCH, "longUneven", "Normal"), model=None),
+}
+_MODEL_LEVEL_STEPS = 6  # level steps before the first uneven footfall in the model runs
+
+
+class DataError(Exception):
+    """The data files are missing, corrupted, unreachable or not as expected."""
+
+
+@functools.lru_cache(maxsize=64)
+def _sha256(path, mtime_ns, size):
+    """SHA-256 of a file; cached on (path, mtime, size) so repeated loads are cheap."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _verify(path):
+    stat = path.stat()
+    actual, expected = _sha256(str(path), stat.st_mtime_ns, stat.st_size), SHA256[path.name]
+    if actual != expected:
+        raise DataError(
+            f"{path.name} in {path.parent} has SHA-256 {actual}, expected {expected}: the file "
+            "is corrupted or a different version. Delete it and download it again (or re-copy "
+            f"it from kuo-lab/uneventerrainexperiment at commit {COMMIT[:7]}).")
+    return path
+
+
+def _download(filename):
+    cache = Path(os.environ.get("WALKLIB_CACHE_DIR") or pooch.os_cache("walklib"))
+    target = cache / filename
+    if target.is_file():
+        return _verify(target)
+    url = (os.environ.get("WALKLIB_DATA_URL") or DEFAULT_URL).rstrip("/") + "/" + filename
+    try:
+        pooch.retrieve(url, known_hash="sha256:" + SHA256[filename], fname=filename,
+                       path=cache, progressbar=False)
+    except ValueError as err:  # pooch: hash of the downloaded file does not match
+        raise DataError(
+            f"{filename} downloaded from {url} does not have the expected SHA-256 "
+            f"{SHA256[filename]} ({err}). The server sent a corrupted or different file; check "
+            "WALKLIB_DATA_URL, or set WALKLIB_DATA_DIR to a verified local copy.") from err
+    except Exception as err:  # network errors (requests), HTTP errors, unwritable cache
+        raise DataError(
+            f"Could not download {filename} from {url} into {cache}: {err}. On a machine without "
+            "internet, set WALKLIB_DATA_DIR to a folder holding the .mat files of "
+            "kuo-lab/uneventerrainexperiment.") from err
+    return _verify(target)
+
+
+def data_path(filename):
+    """Return the verified local path of one data file.
+
+    Parameters
+    ----------
+    filename : str
+        One of the keys of :data:`SHA256`, e.g. ``"humanData.mat"``.
+
+    Returns
+    -------
+    pathlib.Path
+        The file in ``WALKLIB_DATA_DIR`` if that is set, else in the download
+        cache (downloaded first if needed). Its SHA-256 has been checked.
+
+    Raises
+    ------
+    DataError
+        Unknown file name, missing folder or file, wrong hash, failed download.
+
+    Examples
+    --------
+    >>> path = data_path("humanData.mat")
+    >>> path.name
+    'humanData.mat'
+    """
+    if filename not in SHA256:
+        raise DataError(f"Unknown data file {filename!r}. Known files: {', '.join(sorted(SHA256))}.")
+    folder = os.environ.get("WALKLIB_DATA_DIR")
+    if not folder:
+        return _download(filename)
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise DataError(
+            f"WALKLIB_DATA_DIR={folder} is not a folder. Point it at a copy of "
+            "kuo-lab/uneventerrainexperiment (the .mat files), or unset it to download them.")
+    path = folder / filename
+    if not path.is_file():
+        raise DataError(
+            f"{filename} is missing from WALKLIB_DATA_DIR={folder}. Copy it there from "
+            f"kuo-lab/uneventerrainexperiment (commit {COMMIT[:7]}), or unset WALKLIB_DATA_DIR "
+            "to download it.")
+    return _verify(path)
+
+
+def _load(stem):
+    return scipy.io.loadmat(data_path(stem + ".mat"), squeeze_me=True, struct_as_record=False)
+
+
+def _step_index(times, what):
+    """Step index per row: 0 at the row whose time is 0, the same row for every column."""
+    times = np.atleast_2d(times.T).T
+    zero = np.argmin(np.abs(times), axis=0)
+    if np.any(zero != zero[0]) or np.abs(times[zero[0]]).max() > 1e-9:
+        raise DataError(f"{what}: no common row with time 0 (first uneven footfall); the file "
+                        "layout is not the one this module was written for.")
+    return np.arange(times.shape[0]) - zero[0]
+
+
+def _tidy(terrain, i, columns, unit="subject", **extra):
+    """One row per (column, step) of steps x units matrices (units: subjects or trials)."""
+    n_steps, n_units = np.shape(next(iter(columns.values())))
+    frame = {"terrain": terrain, "set": SET_OF[terrain], **extra,
+             unit: np.repeat(np.arange(1, n_units + 1), n_steps), "i": np.tile(i, n_units)}
+    frame.update({name: np.asarray(m, float).T.ravel() for name, m in columns.items()})
+    return pd.DataFrame(frame)
+
+
+def load_human():
+    """Human speed per footfall, mean over trials (Dataset S2, ``humanData.mat``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (terrain, subject, step), columns ``terrain`` (paper name or
+        ``control1``-``control3``), ``set`` (1-3), ``subject`` (1-based within
+        the set), ``i`` (0 = first uneven footfall), ``time_s`` (s, 0 at
+        i = 0) and ``speed_mps`` (m/s: stride length / stride time ending at
+        that footfall).
+
+    Examples
+    --------
+    >>> human = load_human()
+    >>> list(human.columns)
+    ['terrain', 'set', 'subject', 'i', 'time_s', 'speed_mps']
+    >>> human.groupby("set").subject.max().to_dict()
+    {1: 12, 2: 11, 3: 11}
+    """
+    data = _load("humanData")["humanData"]
+    frames = []
+    for terrain in TERRAINS + CONTROLS:
+        name = FIELD_NAMES[terrain]["human"]
+        time, speed = getattr(data.time, name), getattr(data.speed, name)
+        i = _step_index(time, f"humanData.time.{name}")
+        frames.append(_tidy(terrain, i, {"time_s": time, "speed_mps": speed}))
+    return pd.concat(frames, ignore_index=True)
+
+
+def _field(struct, names, what):
+    for name in names:  # Normal_NoConstraint uses older field names
+        if name in struct._fieldnames:
+            return getattr(struct, name)
+    raise DataError(f"{what} has none of the fields {names}; the file is not the expected version.")
+
+
+# Output column -> field names: subject means, then every trial (*Indv cells).
+_MEANS = {"footfall_time_s": ("stepTimeFFMeans",),
+          "step_duration_s": ("stepDurationMeans", "steppingTimeMeans"),
+          "step_length_m": ("stepLenMeans",), "speed_mps": ("meanSpeedsAll", "meanSpeedsofTestSubjects")}
+_INDV = {"footfall_time_s": ("stepTimeFFIndv",), "step_duration_s": ("stepDurationIndv", "steppingTimeIndv"),
+         "step_length_m": ("stepLenIndv",), "speed_mps": ("speedsIndv",)}
+
+
+def load_trials(per_trial=False):
+    """Per-step gait data from the trial files (``dataStatsHallwayWalkingNew.mat``
+    for set 1, ``dataAvgStochasticNew.mat`` for sets 2 and 3).
+
+    These span one more level step before and several after the ``humanData``
+    window; on the common steps ``speed_mps`` and ``footfall_time_s`` equal
+    :func:`load_human`. The extra condition ``thick5inch`` of the file (not in
+    the paper) is left out.
+
+    Parameters
+    ----------
+    per_trial : bool
+        False (default): subject means (the files' ``*Means`` /
+        ``meanSpeedsAll`` arrays). True: every trial (the ``*Indv`` cells),
+        with an extra column ``trial`` (1-based within subject).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``terrain``, ``set``, ``subject``, [``trial``,] ``i``
+        (0 = first uneven footfall), ``footfall_time_s`` (s, 0 at i = 0),
+        ``step_duration_s`` (s, time since the previous footfall),
+        ``step_length_m`` (the files' ``stepLen``, m) and ``speed_mps`` (m/s).
+
+    Examples
+    --------
+    >>> trials = load_trials()
+    >>> trials.loc[trials.i == 0, "footfall_time_s"].abs().max()
+    np.float64(0.0)
+    >>> "trial" in load_trials(per_trial=True).columns
+    True
+    """
+    files = {stem: _load(stem)[stem] for stem in (_HALL, _STOCH)}
+    frames = []
+    for terrain in TERRAINS + CONTROLS:
+        stem, *path = FIELD_NAMES[terrain]["trials"]
+        struct, what = functools.reduce(getattr, path, files[stem]), ".".join([stem, *path])
+        if not per_trial:
+            cols = {c: _field(struct, names, what) for c, names in _MEANS.items()}
+            frames.append(_tidy(terrain, _step_index(cols["footfall_time_s"], what), cols))
+            continue
+        cells = {c: _field(struct, names, what) for c, names in _INDV.items()}
+        for s in range(len(cells["speed_mps"])):
+            cols = {c: np.atleast_2d(cell[s].T).T for c, cell in cells.items()}
+            i = _step_index(cols["footfall_time_s"], f"{what} subject {s + 1}")
+            frames.append(_tidy(terrain, i, cols, unit="trial", subject=s + 1))
+    return pd.concat(frames, ignore_index=True)
+
+
+def load_walking_times():
+    """Walking time of every trial, where the files have it (only the set-1
+    level control, ``Normal_NoConstraint.walkingTime``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``terrain`` (``"control1"``), ``set`` (1), ``subject``,
+        ``trial`` (1-based) and ``walking_time_s`` (s, as stored; the file does
+        not say over which distance).
+
+    Examples
+    --------
+    >>> times = load_walking_times()
+    >>> times.subject.nunique()
+    12
+    """
+    struct = _load(_HALL)[_HALL].Normal_NoConstraint
+    rows = [("control1", 1, s + 1, k + 1, float(t))
+            for s, trial_times in enumerate(struct.walkingTime)
+            for k, t in enumerate(np.atleast_1d(trial_times))]
+    return pd.DataFrame(rows, columns=["terrain", "set", "subject", "trial", "walking_time_s"])
+
+
+def load_published_model():
+    """The authors' full-horizon minimum-work model (Dataset S1, ``modelData.mat``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (terrain, step), columns ``terrain`` (:data:`TERRAINS` and
+        ``"level"``), ``i`` (0 = first uneven footfall; from -6, the six level
+        steps before), ``time_s`` (the file's times; they are in seconds for
+        L = 1 m, g = 9.81 m/s^2, although the data README says sqrt(L/g)),
+        ``time`` (the same, dimensionless, units of sqrt(L/g)) and
+        ``stride_speed`` (dimensionless, units of sqrt(gL)).
+
+    Examples
+    --------
+    >>> model = load_published_model()
+    >>> model.groupby("terrain", sort=False).size()["C1"]
+    np.int64(28)
+    """
+    data = _load("modelData")["modelData"]
+    frames = []
+    for terrain in TERRAINS + ("level",):
+        name = FIELD_NAMES["control1" if terrain == "level" else terrain]["model"]
+        time = np.asarray(getattr(data.time, name), float)
+        i = _step_index(time, f"modelData.time.{name}")
+        frames.append(pd.DataFrame({"terrain": terrain, "i": i, "time_s": time,
+                                    "time": time / np.sqrt(LEG / G),
+                                    "stride_speed": getattr(data.speed, name)}))
+    return pd.concat(frames, ignore_index=True)
+
+
+def load_published_nominal():
+    """Nominal level gait of the authors' model (``modelNominalVals.mat``).
+
+    Returns
+    -------
+    dict
+        ``pushoff_work`` (per step, units of MgL), ``step_length`` (L),
+        ``step_time`` (sqrt(L/g)) and ``stride_speed`` (sqrt(gL)), as floats.
+
+    Examples
+    --------
+    >>> nominal = load_published_nominal()
+    >>> round(nominal["step_length"], 4), round(nominal["step_time"], 4)
+    (0.7975, 1.6652)
+    """
+    vals = _load("modelNominalVals")["nominalVals"]
+    return {"pushoff_work": float(vals.nominalPushOffWorkRW), "step_length": float(vals.stepLenNomRW),
+            "step_time": float(vals.stepTimeNomRW), "stride_speed": float(vals.nominalStepSpeedRW)}
+
+
+def human_matrix(terrain):
+    """Model-matched human speeds of one terrain (``humanAllSpeeds.mat``).
+
+    Parameters
+    ----------
+    terrain : str
+        A name in :data:`TERRAINS` or :data:`CONTROLS`.
+
+    Returns
+    -------
+    speeds : numpy.ndarray
+        Steps x subjects, m/s, the model's step window (6 level steps before
+        the first uneven footfall and 6 after the last).
+    i : numpy.ndarray
+        Step index of each row, 0 = first uneven footfall (starts at -6).
+
+    Examples
+    --------
+    >>> speeds, i = human_matrix("U")
+    >>> speeds.shape, int(i[0])
+    ((13, 12), -6)
+    """
+    if terrain not in FIELD_NAMES:
+        raise DataError(f"Unknown terrain {terrain!r}. Use one of {', '.join(FIELD_NAMES)}.")
+    speeds = np.array(getattr(_load("humanAllSpeeds")["humanAllSpeeds"],
+                              FIELD_NAMES[terrain]["all_speeds"]), float)
+    return speeds, np.arange(speeds.shape[0]) - _MODEL_LEVEL_STEPS

@@ -1,0 +1,29 @@
+"""Exceptions raised by walklib."""
+from __future__ import annotations
+
+
+class PlanError(RuntimeError):
+    """A plan could not be found.
+
+    Attributes
+    ----------
+    status : str
+        The solver's return status (or a short reason when no solver ran).
+    hint : str
+        What to try instead.
+
+    Examples
+    --------
+    >>> e = PlanError("no plan", status="Infeasible_Problem_Detected", hint="lower the heights")
+    >>> print(e)
+    no plan (solver status: Infeasible_Problem_Detected). Try: lower the heights
+    """
+
+    def __init__(self, message: str, status: str = "", hint: str = ""):
+        self.message, self.status, self.hint = message, status, hint
+        text = message
+        if status:
+            text += f" (solver status: {status})"
+        if hint:
+            text += f". Try: {hint}"
+        super().__init__(text)

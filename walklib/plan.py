@@ -1,0 +1,170 @@
+"""Plans: a strategy's push-offs on a terrain, walked out step by step."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from . import strategies
+from .errors import PlanError
+from .horizon import check_horizon, receding_horizon
+from .simulate import STEP_COLUMNS, simulate
+from .terrain import Terrain
+from .walker import Walker
+
+STRATEGIES = {
+    "min-work": strategies.min_work,
+    "reactive": strategies.reactive,
+    "tight": strategies.tight,
+    "horizon": receding_horizon,
+    "none": strategies.no_compensation,
+}
+# Strategies that promise to end at nominal mid-stance speed / in nominal total time.
+_ENDS_NOMINAL = {"min-work", "reactive", "tight", "horizon"}
+_NOMINAL_TIME = {"min-work", "reactive", "horizon"}
+# How closely a returned plan must meet its constraints after re-simulation.
+CONSTRAINT_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A walk over a terrain: one row per step in :attr:`steps`, plus totals.
+
+    Attributes
+    ----------
+    steps : pandas.DataFrame
+        Columns ``i, height, delta, pushoff_impulse, pushoff_work, collision_work,
+        step_time, midstance_speed, stride_speed, time_gain``
+        (units in :data:`walklib.simulate.STEP_COLUMNS`).
+    terrain, walker, strategy, horizon
+        What was planned.
+
+    Examples
+    --------
+    >>> p = plan(Terrain.named("P"))
+    >>> round(p.work_change_percent, 1)          # paper: +6.2 % for min-work
+    6.2
+    >>> round(float(p.steps.midstance_speed.iloc[-1]), 6)
+    0.44
+    """
+
+    steps: pd.DataFrame
+    terrain: Terrain
+    walker: Walker
+    strategy: str
+    horizon: int | None = None
+
+    @property
+    def terrain_name(self) -> str:
+        return self.terrain.name
+
+    @property
+    def total_work(self) -> float:
+        """Total push-off work (MgL)."""
+        return float(self.steps.pushoff_work.sum())
+
+    @property
+    def nominal_work(self) -> float:
+        """Push-off work of as many nominal level steps (MgL)."""
+        return len(self.steps) * self.walker.pushoff_work
+
+    @property
+    def work_change_percent(self) -> float:
+        """Total work relative to nominal, in percent."""
+        return 100.0 * (self.total_work / self.nominal_work - 1.0)
+
+    @property
+    def total_time(self) -> float:
+        """Elapsed time of the walk (sqrt(L/g))."""
+        return float(self.steps.step_time.sum())
+
+    @property
+    def nominal_time(self) -> float:
+        """Time of as many nominal level steps (sqrt(L/g))."""
+        return len(self.steps) * self.walker.step_time
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary: the ``walklib plan --json`` object."""
+        return {
+            "terrain": self.terrain_name, "strategy": self.strategy, "horizon": self.horizon,
+            "nominal": {"pushoff_work": self.walker.pushoff_work, "step_time": self.walker.step_time,
+                        "stride_speed": self.walker.stride_speed},
+            "total_work": self.total_work, "nominal_work": self.nominal_work,
+            "work_change_percent": self.work_change_percent, "total_time": self.total_time,
+            "nominal_time": self.nominal_time,
+            "steps": [{c: (int(v) if c == "i" else float(v)) for c, v in row.items()}
+                      for row in self.steps.to_dict(orient="records")],
+        }
+
+    def __repr__(self) -> str:
+        h = f", horizon={self.horizon}" if self.horizon is not None else ""
+        return (f"Plan({self.terrain_name!r}, strategy={self.strategy!r}{h}, steps={len(self.steps)}, "
+                f"work {self.work_change_percent:+.2f}% vs nominal)")
+
+
+def plan(terrain: Terrain | str, walker: Walker | None = None, strategy: str = "min-work",
+         horizon: int | None = None) -> Plan:
+    """Plan the push-offs for walking over ``terrain`` with a control strategy.
+
+    Parameters
+    ----------
+    terrain : Terrain or str
+        A terrain, or the name of one of the paper's (see :meth:`Terrain.named`).
+    walker : Walker, optional
+        Defaults to the paper's nominal walker.
+    strategy : {"min-work", "reactive", "tight", "horizon", "none"}
+        See :mod:`walklib.strategies`.
+    horizon : int, optional
+        Look-ahead in steps; required for ``strategy="horizon"``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown strategy, a bad horizon or an invalid terrain.
+    PlanError
+        If no plan can be found (carries the solver status and a hint).
+
+    Examples
+    --------
+    >>> p = plan("U", strategy="reactive")
+    >>> p.steps.columns.tolist()[:4]
+    ['i', 'height', 'delta', 'pushoff_impulse']
+    >>> bool(abs(p.total_time - p.nominal_time) < 1e-6)
+    True
+    """
+    if isinstance(terrain, str):
+        terrain = Terrain.named(terrain)
+    walker = walker or Walker()
+    if strategy not in STRATEGIES:
+        raise ValueError(f"unknown strategy {strategy!r}: choose one of {', '.join(STRATEGIES)}.")
+    if strategy == "horizon":
+        if horizon is None:
+            raise ValueError("strategy 'horizon' needs a horizon length: plan(..., horizon=8).")
+        horizon = check_horizon(horizon)
+    elif horizon is not None:
+        raise ValueError(f"a horizon is only used by strategy 'horizon', not {strategy!r}.")
+    impulses = STRATEGIES[strategy](terrain, walker, horizon)
+    steps = simulate(terrain, impulses, walker)
+    result = Plan(steps=steps, terrain=terrain, walker=walker, strategy=strategy, horizon=horizon)
+    _check_constraints(result)
+    return result
+
+
+def _check_constraints(p: Plan) -> None:
+    """Never return a plan that breaks its own promises: re-check them on the simulated walk."""
+    end_error = abs(float(p.steps.midstance_speed.iloc[-1]) - p.walker.midstance_speed)
+    time_error = abs(p.total_time - p.nominal_time)
+    broken = []
+    if p.strategy in _ENDS_NOMINAL and end_error > CONSTRAINT_TOL and not (
+            p.strategy == "horizon" and p.horizon == 1):
+        broken.append(f"final mid-stance speed off nominal by {end_error:.2e}")
+    if p.strategy in _NOMINAL_TIME and time_error > CONSTRAINT_TOL:
+        broken.append(f"total time off nominal by {time_error:.2e}")
+    if broken:
+        raise PlanError(f"the {p.strategy} plan for terrain {p.terrain_name!r} breaks its constraints: "
+                        + "; ".join(broken), status="constraint violation",
+                        hint="report this terrain; try IPOPT-friendly smaller height changes")
+
+
+__all__ = ["Plan", "plan", "STRATEGIES", "STEP_COLUMNS", "PlanError"]
