@@ -16,14 +16,14 @@ class PlanError(RuntimeError):
     --------
     >>> e = PlanError("no plan", status="Infeasible_Problem_Detected", hint="lower the heights")
     >>> print(e)
-    no plan (solver status: Infeasible_Problem_Detected). Try: lower the heights
+    no plan (status: Infeasible_Problem_Detected). Try: lower the heights
     """
 
     def __init__(self, message: str, status: str = "", hint: str = ""):
         self.message, self.status, self.hint = message, status, hint
         text = message
         if status:
-            text += f" (solver status: {status})"
+            text += f" (status: {status})"
         if hint:
             text += f". Try: {hint}"
         super().__init__(text)

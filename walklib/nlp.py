@@ -46,7 +46,7 @@ _SQP_OPTIONS = {
     "qpsol": "qrqp",
     "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
     "print_time": False, "print_header": False, "print_iteration": False, "print_status": False,
-    "error_on_fail": False, "max_iter": 100,
+    "error_on_fail": False, "max_iter": 100, "tol_pr": 1e-10, "tol_du": 1e-9,
 }
 _IPOPT_OPTIONS = {"print_time": False, "error_on_fail": False,
                   "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 500}}
@@ -72,6 +72,10 @@ class Window:
     objective: str = "work"
     end_speed: bool = True
     total_time: bool = True
+
+
+#: Running count of solves, by method, for benchmarks (``walklib.nlp.SOLVES["sqpmethod"]``).
+SOLVES = {"sqpmethod": 0, "ipopt": 0}
 
 
 class Solution(NamedTuple):
@@ -143,6 +147,7 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
     for method in ("sqpmethod", "ipopt"):
         solver = build(window, method)
         result = solver(x0=x0, p=p, lbx=lbx, ubx=np.inf, lbg=0, ubg=0)
+        SOLVES[method] += 1
         stats = solver.stats()
         status = str(stats.get("return_status", "unknown"))
         if stats.get("success", False):

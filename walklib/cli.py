@@ -1,0 +1,156 @@
+"""The ``walklib`` command line: ``walklib plan``, ``walklib sweep``, ``walklib reproduce``.
+
+Every error prints one line on stderr and exits with status 2; no traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from .errors import PlanError
+from .terrain import PAD, Terrain
+from .walker import ALPHA, MIDSTANCE_SPEED, Walker
+
+EXIT_ERROR = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2
+        raise _UsageError(message)
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _heights(text: str) -> list[float]:
+    try:
+        values = [float(x) for x in text.split(",") if x.strip() != ""]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"bad --heights {text!r}: give comma-separated numbers in leg lengths, e.g. --heights=0.075,0.15,0") from None
+    if not values:
+        raise argparse.ArgumentTypeError("--heights is empty: give at least one height, e.g. --heights=0.075")
+    return values
+
+
+def _add_terrain_and_walker(p: argparse.ArgumentParser):
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--terrain", metavar="NAME",
+                       help='a paper terrain: level, U, D, UD, D&UD (or DUD), P, C1, C2')
+    where.add_argument("--heights", type=_heights, metavar="H1,H2,...",
+                       help="absolute heights (leg lengths) of the uneven footfalls; negative: --heights=-0.05,0")
+    p.add_argument("--alpha", type=float, default=ALPHA, help=f"half inter-leg angle, rad (default {ALPHA})")
+    p.add_argument("--midstance-speed", type=float, default=MIDSTANCE_SPEED,
+                   help=f"nominal mid-stance speed, sqrt(gL) (default {MIDSTANCE_SPEED})")
+    p.add_argument("--pad", type=int, default=PAD, help=f"level steps before and after (default {PAD})")
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true", help="print one JSON object")
+    fmt.add_argument("--csv", action="store_true", help="print the table as CSV")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="walklib", description="Optimal walking on uneven terrain (Darici & Kuo, PNAS 2023). "
+                                                 "Units are dimensionless: M = g = L = 1.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = sub.add_parser("plan", help="plan the push-offs for a terrain")
+    _add_terrain_and_walker(p)
+    p.add_argument("--strategy", choices=None, metavar="{min-work,reactive,tight,horizon,none}",
+                   help="control strategy (default min-work; horizon if --horizon is given)")
+    p.add_argument("--horizon", type=int, metavar="M", help="look-ahead in steps, for --strategy horizon")
+    s = sub.add_parser("sweep", help="receding-horizon plans for every horizon 2..N")
+    _add_terrain_and_walker(s)
+    r = sub.add_parser("reproduce", help="recompute the paper's headline numbers from the data")
+    r.add_argument("--json", action="store_true", help="print one JSON object")
+    return parser
+
+
+def _terrain_walker(args) -> tuple[Terrain, Walker]:
+    walker = Walker(alpha=args.alpha, midstance_speed=args.midstance_speed)
+    if args.terrain is not None:
+        terrain = Terrain.named(args.terrain, pad=args.pad)
+    else:
+        terrain = Terrain.from_heights(args.heights, pad=args.pad)
+    terrain.deltas(walker)  # validate against this walker's step length now
+    return terrain, walker
+
+
+def _cmd_plan(args) -> None:
+    from .plan import plan
+    terrain, walker = _terrain_walker(args)
+    strategy = args.strategy or ("horizon" if args.horizon is not None else "min-work")
+    result = plan(terrain, walker, strategy=strategy, horizon=args.horizon)
+    if args.json:
+        print(json.dumps(_finite(result.to_dict()), indent=2))
+    elif args.csv:
+        print(result.steps.to_csv(index=False), end="")
+    else:
+        print(f"terrain {result.terrain_name}, strategy {result.strategy}"
+              + (f", horizon {result.horizon}" if result.horizon else "")
+              + f"  (dimensionless: M = g = L = 1; alpha {walker.alpha}, mid-stance speed {walker.midstance_speed})")
+        print(result.steps.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
+        print(f"total work     {result.total_work:.5f} MgL  (nominal {result.nominal_work:.5f}, "
+              f"{result.work_change_percent:+.2f}%)")
+        print(f"total time     {result.total_time:.5f} sqrt(L/g)  (nominal {result.nominal_time:.5f})")
+
+
+def _cmd_sweep(args) -> None:
+    from .sweep import horizon_sweep
+    terrain, walker = _terrain_walker(args)
+    table, plans = horizon_sweep(terrain, walker=walker, return_plans=True)
+    full = plans["full"]
+    if args.json:
+        print(json.dumps(_finite({"terrain": terrain.name, "nominal_work": full.nominal_work,
+                                  "full_horizon": {"total_work": full.total_work,
+                                                   "work_change_percent": full.work_change_percent},
+                                  "sweep": table.to_dict(orient="records")}), indent=2))
+    elif args.csv:
+        print(table.to_csv(index=False), end="")
+    else:
+        print(f"terrain {terrain.name}: receding horizon m vs full horizon "
+              f"(full: {full.total_work:.5f} MgL, {full.work_change_percent:+.2f}%)")
+        print(table.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
+
+
+def _cmd_reproduce(args) -> None:
+    from . import reproduce
+    result = reproduce.reproduce()
+    print(json.dumps(_finite(result), indent=2) if args.json else reproduce.format_report(result))
+
+
+def _finite(obj):
+    """JSON has no NaN: write undefined numbers as null."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    return obj
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``walklib`` console script; returns the exit status."""
+    from .datasets import DataError
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        {"plan": _cmd_plan, "sweep": _cmd_sweep, "reproduce": _cmd_reproduce}[args.command](args)
+    except (_UsageError, ValueError, PlanError, DataError) as e:
+        print(f"walklib: error: {e}", file=sys.stderr)
+        return EXIT_ERROR
+    except BrokenPipeError:  # output piped into e.g. `head`
+        return 0
+    except KeyboardInterrupt:
+        print("walklib: interrupted", file=sys.stderr)
+        return EXIT_ERROR
+    except Exception as e:  # last resort: never show a traceback
+        print(f"walklib: internal error: {type(e).__name__}: {e} (please report it)", file=sys.stderr)
+        return EXIT_ERROR
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

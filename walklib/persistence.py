@@ -1,0 +1,84 @@
+"""Momentum persistence: how an extra push of forward speed dies away (paper Discussion).
+
+With nominal push-offs on level ground, a perturbation of the mid-stance speed
+decays by a constant fraction each step, because each collision dissipates part
+of it. The paper: about 70% of the momentum is carried into the next step, and
+less than 1% of the perturbation's kinetic energy persists after seven steps.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from . import stepmap
+from .walker import Walker
+
+
+@dataclass(frozen=True)
+class Persistence:
+    """How a speed perturbation decays step by step.
+
+    Attributes
+    ----------
+    steps : pandas.DataFrame
+        One row per step n = 0..n_steps: ``step``, ``speed_perturbation`` (sqrt(gL)),
+        ``momentum_fraction`` (of the initial perturbation), ``carried`` (fraction
+        of the previous step's, NaN at n = 0), ``energy_fraction`` (of the initial
+        perturbation's kinetic energy (1/2) dv**2).
+    carry_fraction : float
+        Fraction of momentum carried into the next step, from the exact
+        linearization of the step map at the nominal gait.
+    distance : float
+        Persistence distance (L): the distance walked while the speed
+        perturbation falls by a factor e, ``step_length / -ln(carry_fraction)``.
+    """
+
+    steps: pd.DataFrame
+    carry_fraction: float
+    distance: float
+
+    def steps_until_energy_below(self, fraction: float) -> int:
+        """Fewest steps after which the perturbation's energy is below ``fraction`` of its start."""
+        return math.ceil(math.log(fraction) / (2 * math.log(self.carry_fraction)))
+
+
+def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: float = 1e-4) -> Persistence:
+    """Decay of an extra mid-stance speed ``perturbation`` under nominal push-offs on level ground.
+
+    Examples
+    --------
+    >>> p = persistence()
+    >>> round(p.carry_fraction, 2)                     # paper: about 70 %
+    0.68
+    >>> bool(p.steps.energy_fraction.iloc[7] < 0.01)   # paper: < 1 % after seven steps
+    True
+    """
+    walker = walker or Walker()
+    if not (isinstance(n_steps, int) and n_steps >= 1):
+        raise ValueError(f"n_steps must be a whole number >= 1, got {n_steps!r}.")
+    if not (0 < perturbation < walker.midstance_speed):
+        raise ValueError(f"perturbation must be between 0 and the mid-stance speed, got {perturbation!r}.")
+    V, P = walker.midstance_speed, walker.pushoff_impulse
+    v, dv = [V + perturbation], [perturbation]
+    for _ in range(n_steps):
+        v.append(float(stepmap.step(v[-1], P, 0.0, walker.alpha).next_midstance_speed))
+        dv.append(v[-1] - V)
+    dv = np.asarray(dv)
+    frac = dv / perturbation
+    table = pd.DataFrame({"step": np.arange(n_steps + 1), "speed_perturbation": dv,
+                          "momentum_fraction": frac,
+                          "carried": np.concatenate([[np.nan], frac[1:] / frac[:-1]]),
+                          "energy_fraction": frac**2})
+    carry = _carry_fraction(walker)
+    return Persistence(steps=table, carry_fraction=carry, distance=walker.step_length / -math.log(carry))
+
+
+def _carry_fraction(walker: Walker) -> float:
+    """d(next mid-stance speed)/d(mid-stance speed) at the nominal gait, by CasADi's exact derivative."""
+    import casadi as ca
+    v = ca.SX.sym("v")
+    nxt = stepmap.step(v, walker.pushoff_impulse, 0.0, walker.alpha).next_midstance_speed
+    return float(ca.Function("dv", [v], [ca.jacobian(nxt, v)])(walker.midstance_speed))
