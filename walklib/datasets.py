@@ -120,8 +120,9 @@ def _download(filename):
     except ValueError as err:  # pooch: hash of the downloaded file does not match
         raise DataError(
             f"{filename} downloaded from {url} does not have the expected SHA-256 "
-            f"{SHA256[filename]} ({err}). The server sent a corrupted or different file; check "
-            "WALKLIB_DATA_URL, or set WALKLIB_DATA_DIR to a verified local copy.") from err
+            f"{SHA256[filename]} (the download was deleted): the server sent a corrupted or "
+            "different file. Check WALKLIB_DATA_URL, or set WALKLIB_DATA_DIR to a folder with "
+            "verified copies.") from err
     except Exception as err:  # network errors (requests), HTTP errors, unwritable cache
         raise DataError(
             f"Could not download {filename} from {url} into {cache}: {err}. On a machine without "

@@ -1,0 +1,72 @@
+"""Terrains: the data README's profiles, eq 2, and clear errors for bad input."""
+import numpy as np
+import pytest
+
+from walklib import Terrain, Walker
+from walklib.terrain import HEIGHT_UNIT
+
+# Data README: number of uneven footfalls per terrain (padded with 6 level steps each side).
+UNEVEN_FOOTFALLS = {"U": 1, "D": 1, "UD": 2, "D&UD": 4, "P": 9, "C1": 16, "C2": 16}
+
+
+def test_lengths(terrain_name):
+    assert len(Terrain.named(terrain_name)) == UNEVEN_FOOTFALLS[terrain_name] + 12
+
+
+def test_alias_and_padding():
+    assert Terrain.named("DUD").heights == Terrain.named("D&UD").heights
+    t = Terrain.named("P", pad=3)
+    assert len(t) == 9 + 6 and t.i[0] == -3
+
+
+def test_c2_is_c1_walked_backwards():
+    # Data README: C2 is C1 walked in the opposite direction. Both return to level on their 16th
+    # uneven footfall, so C2's 15 raised blocks are C1's in reverse order.
+    c1 = np.asarray(Terrain.named("C1").heights)[6:22]
+    c2 = np.asarray(Terrain.named("C2").heights)[6:22]
+    assert c1[-1] == pytest.approx(0) and c2[-1] == pytest.approx(0)
+    assert np.allclose(c2[:15], c1[:15][::-1])
+
+
+def test_pyramid_top_is_three_units():
+    # Paper: the Pyramid climbs 0.225 MgL of potential energy = 3 x 0.075 L.
+    assert max(Terrain.named("P").heights) == pytest.approx(3 * HEIGHT_UNIT)
+
+
+def test_landing_angles_follow_eq_2():
+    w = Walker(alpha=0.35)
+    t = Terrain.from_heights([0.05, -0.02, 0.0], pad=1)
+    db = np.diff(np.concatenate([[0.0], t.heights]))
+    assert np.allclose(t.deltas(w), np.arcsin(db / (2 * np.sin(0.35))))
+
+
+def test_from_heights_keeps_last_height_in_padding():
+    t = Terrain.from_heights([0.1, 0.2], pad=2)
+    assert t.heights == (0.0, 0.0, 0.1, 0.2, 0.2, 0.2)
+
+
+@pytest.mark.parametrize("heights,message", [
+    ([], "terrain 'custom' has no uneven footfalls: give at least one height."),
+    ([0.1, float("nan")], "terrain 'custom' has a non-finite height at step i=1: every height must be a finite number"),
+    ([float("inf")], "terrain 'custom' has a non-finite height at step i=0"),
+    ([0.9], "the height change of +0.9 L at step i=0 is larger than the step length 0.7972 L"),
+    (["a"], "terrain heights must be numbers"),
+])
+def test_invalid_heights(heights, message):
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)").replace("+", r"\+")):
+        Terrain.from_heights(heights)
+
+
+def test_step_beyond_alpha_is_rejected():
+    with pytest.raises(ValueError, match=r"needs a landing angle of \+0\.412 rad, beyond the walker's alpha=0\.410"):
+        Terrain.from_heights([0.3191]).deltas()
+
+
+def test_unknown_name():
+    with pytest.raises(ValueError, match="unknown terrain 'X': choose one of level, U, D, UD, D&UD, P, C1, C2, DUD"):
+        Terrain.named("X")
+
+
+def test_bad_pad():
+    with pytest.raises(ValueError, match="pad must be a whole number of level steps >= 0, got -1"):
+        Terrain.named("U", pad=-1)
