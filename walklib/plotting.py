@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.cm import ScalarMappable
+from matplotlib.colors import ListedColormap, Normalize
 
 from . import stepmap
 from .walker import Walker
@@ -34,10 +36,12 @@ LABELS = {
     "time_gain": r"time gain ($\sqrt{L/g}$)",
 }
 _FIRST_UNEVEN = "first-uneven"  # gid of the dashed i = 0 line, so it is drawn once per Axes
+#: Horizon colours, light (short) to dark (long): the upper 70 % of matplotlib's Blues.
+HORIZON_CMAP = ListedColormap(plt.cm.Blues(np.linspace(0.3, 1.0, 256)), name="horizons")
 
 
-def _axes(ax):
-    return plt.subplots()[1] if ax is None else ax
+def _axes(ax, **figure):
+    return plt.subplots(**figure)[1] if ax is None else ax
 
 
 def _per_step(ax, plan, column, **style):
@@ -156,7 +160,7 @@ def plot_stance(trajectory, ax=None, legs_every=6):
     >>> ax.get_aspect()
     1.0
     """
-    ax = _axes(ax)
+    ax = _axes(ax, figsize=(9, 2.6))
     x, y, theta = (trajectory[c].to_numpy() for c in ("com_x", "com_y", "leg_angle"))
     foot_x, foot_y = x - np.sin(theta), y - np.cos(theta)
     feet = np.unique(np.round(np.column_stack([foot_x, foot_y]), 9), axis=0)
@@ -214,17 +218,19 @@ def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed"
     full = None if plans is None else plans.get("full")
     if plans is not None:
         horizons = sorted(m for m in plans if m != "full") if horizons is None else list(horizons)
-        colors = plt.cm.Blues(np.linspace(0.3, 1.0, len(horizons)))
+        norm = Normalize(min(horizons), max(horizons))
         for column, ax in zip((speed, "pushoff_work"), axes[:2]):
             if full is not None:
                 _per_step(ax, full, column, color="0.6", linewidth=3, label="full horizon")
-            for m, color in zip(horizons, colors):
-                _per_step(ax, plans[m], column, color=color, label=f"$m$ = {m}")
+            for m in horizons:
+                _per_step(ax, plans[m], column, color=HORIZON_CMAP(norm(m)), label=f"$m$ = {m}")
             ax.set_xlabel("step $i$")
-        axes[0].legend(fontsize="x-small", ncol=2)
+        axes[0].figure.colorbar(ScalarMappable(norm, HORIZON_CMAP), ax=list(axes[:2]), label="horizon $m$")
     ref = None if full is None else full.total_work / len(full.steps)
     _vs_horizon(axes[-2], table, "work_per_step", ref, "full horizon")
     axes[-2].set_ylabel("work per step ($MgL$)")
     _vs_horizon(axes[-1], table, "corr_full", 0.9, r"$\rho = 0.9$")
     axes[-1].set_ylabel("correlation with full horizon")
+    for ax, letter in zip(axes, "ABCD" if plans is not None else "CD"):
+        ax.set_title(letter, loc="left", fontweight="bold")
     return axes

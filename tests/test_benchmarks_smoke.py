@@ -1,0 +1,40 @@
+"""Smoke test of the benchmarks: the SciPy SLSQP baseline of benchmarks/bench_plan.py solves
+the same problem as walklib (no timing assertions here)."""
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import walklib
+
+BENCH_PLAN = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_plan.py"
+
+
+@pytest.fixture(scope="module")
+def bench_plan():
+    spec = importlib.util.spec_from_file_location("bench_plan", BENCH_PLAN)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up in sys.modules
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("jacobian", ["scipy", "batched"])
+def test_slsqp_matches_walklib_on_U(bench_plan, jacobian):
+    walker = walklib.Walker()
+    reference = walklib.plan("U", walker)
+    result = bench_plan.slsqp_min_work("U", walker, jacobian=jacobian)
+    assert result.success, result.message
+    assert result.violation <= 1e-6
+    assert abs(result.total_work - reference.total_work) <= 1e-4 * reference.total_work
+    # Same optimum, not just the same cost.
+    np.testing.assert_allclose(result.impulses, reference.steps.pushoff_impulse.to_numpy(), atol=1e-4)
+
+
+def test_slsqp_baseline_reports_a_falling_start_as_failure(bench_plan):
+    # Terrain P from the nominal gait: the walk falls back at the first up-step (NaN constraints).
+    result = bench_plan.slsqp_min_work("P")
+    assert not result.success
+    assert not np.isfinite(result.violation)

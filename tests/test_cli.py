@@ -1,0 +1,91 @@
+"""The walklib command line: outputs and one-line errors with exit status 2."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from walklib import plan
+from walklib.cli import main
+from walklib.simulate import STEP_COLUMNS
+
+
+def run(capsys, *argv):
+    status = main(list(argv))
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_plan_json(capsys):
+    status, out, err = run(capsys, "plan", "--terrain", "P", "--json")
+    assert status == 0 and err == ""
+    d = json.loads(out)
+    assert set(d) == {"terrain", "strategy", "horizon", "nominal", "total_work", "nominal_work",
+                      "work_change_percent", "total_time", "nominal_time", "steps"}
+    assert set(d["nominal"]) == {"pushoff_work", "step_time", "stride_speed"}
+    assert d["terrain"] == "P" and d["strategy"] == "min-work" and d["horizon"] is None
+    assert len(d["steps"]) == 21 and set(d["steps"][0]) == set(STEP_COLUMNS)
+    assert d["work_change_percent"] == pytest.approx(plan("P").work_change_percent, abs=1e-9)
+
+
+def test_plan_csv_matches_the_library(capsys):
+    status, out, _ = run(capsys, "plan", "--terrain", "UD", "--strategy", "tight", "--csv")
+    lines = out.strip().splitlines()
+    assert status == 0 and lines[0] == ",".join(STEP_COLUMNS) and len(lines) == 15
+    last = dict(zip(STEP_COLUMNS, lines[-1].split(",")))
+    assert float(last["midstance_speed"]) == pytest.approx(0.44, abs=1e-6)
+
+
+def test_plan_table_has_totals(capsys):
+    status, out, _ = run(capsys, "plan", "--terrain", "U", "--strategy", "reactive")
+    assert status == 0 and "total work" in out and "MgL" in out and "total time" in out
+
+
+def test_negative_heights_and_horizon(capsys):
+    status, out, _ = run(capsys, "plan", "--heights=-0.05,0", "--horizon", "3", "--json")
+    d = json.loads(out)
+    assert status == 0 and d["strategy"] == "horizon" and d["horizon"] == 3
+    assert [s["height"] for s in d["steps"]][5:8] == [0.0, -0.05, 0.0]
+
+
+def test_sweep_csv(capsys):
+    status, out, _ = run(capsys, "sweep", "--terrain", "U", "--csv")
+    lines = out.strip().splitlines()
+    assert status == 0 and lines[0] == "horizon,total_work,work_change_percent,work_per_step,corr_full"
+    assert [int(x.split(",")[0]) for x in lines[1:]] == list(range(2, 14))
+
+
+def test_sweep_json(capsys):
+    status, out, _ = run(capsys, "sweep", "--terrain", "D", "--json")
+    d = json.loads(out)
+    assert status == 0 and d["terrain"] == "D" and len(d["sweep"]) == 12
+    assert d["sweep"][-1]["total_work"] == pytest.approx(d["full_horizon"]["total_work"], rel=1e-12)
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["plan", "--terrain", "X"], "walklib: error: unknown terrain 'X': choose one of level, U, D, UD, D&UD, P, C1, C2, DUD, or give heights."),
+    (["plan", "--terrain", "U", "--strategy", "fast"], "walklib: error: unknown strategy 'fast': choose one of min-work, reactive, tight, horizon, none."),
+    (["plan", "--terrain", "U", "--horizon", "0"], "walklib: error: horizon must be a whole number of steps >= 1, got 0."),
+    (["plan", "--terrain", "U", "--horizon", "-2"], "walklib: error: horizon must be a whole number of steps >= 1, got -2."),
+    (["plan", "--terrain", "U", "--midstance-speed", "0"], "walklib: error: Walker midstance_speed must be a positive finite number, got 0.0."),
+    (["plan", "--terrain", "U", "--alpha", "-0.4"], "walklib: error: Walker alpha must be a positive finite number, got -0.4."),
+    (["plan", "--heights=0.1,nan"], "walklib: error: terrain 'custom' has a non-finite height at step i=1: every height must be a finite number (in leg lengths)."),
+    (["plan", "--heights=0.9"], "walklib: error: terrain 'custom': the height change of +0.9 L at step i=0 is larger than the step length 0.7972 L; no pendulum can step that far up or down. Use smaller height changes."),
+    (["plan", "--heights=a,b"], "walklib: error: argument --heights: bad --heights 'a,b': give comma-separated numbers in leg lengths, e.g. --heights=0.075,0.15,0"),
+    (["plan"], "walklib: error: one of the arguments --terrain --heights is required"),
+    (["plan", "--terrain", "P", "--strategy", "none"], "walklib: error: the walker cannot reach mid-stance after footfall i=1 of terrain 'P'"),
+])
+def test_errors_are_one_line_with_status_2(capsys, argv, message):
+    status, out, err = run(capsys, *argv)
+    assert status == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith(message)
+
+
+def test_console_script_has_no_traceback():
+    """The installed entry point, end to end: a solver-free error and a real plan."""
+    bad = subprocess.run([sys.executable, "-m", "walklib", "plan", "--heights=0.35"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and bad.stderr.count("\n") == 1
+    good = subprocess.run([sys.executable, "-m", "walklib", "plan", "--terrain", "U", "--json"],
+                          capture_output=True, text=True)
+    assert good.returncode == 0 and json.loads(good.stdout)["terrain"] == "U"
