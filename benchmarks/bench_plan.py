@@ -185,13 +185,15 @@ def machine_info() -> dict:
     return {"nproc": os.cpu_count(), "cpu": cpu, "python": platform.python_version(),
             "numpy": np.__version__, "scipy": scipy.__version__, "casadi": casadi.__version__,
             "walklib": walklib.__version__,
-            "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", "(unset)")}
+            "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", "(unset)"),
+            "loadavg_1min_at_start": os.getloadavg()[0]}
 
 
 def machine_line(info: dict) -> str:
     return (f"Machine: {info['nproc']} CPUs ({info['cpu']}), Python {info['python']}, "
             f"NumPy {info['numpy']}, SciPy {info['scipy']}, CasADi {info['casadi']}, "
-            f"OPENBLAS_CORETYPE={info['OPENBLAS_CORETYPE']}")
+            f"OPENBLAS_CORETYPE={info['OPENBLAS_CORETYPE']}; 1-min load average at start "
+            f"{info['loadavg_1min_at_start']:.2f} (other processes share the CPUs)")
 
 
 def _ms(seconds) -> str:
@@ -237,6 +239,7 @@ def bench_terrain(name: str, walker: Walker, r_walklib: int, r_slsqp: int) -> di
 
     row = {"terrain": name, "N": n, "build_s": build_s, "first_call_s": first_call_s,
            "walklib_solve_s": statistics.median(solve_times), "walklib_plan_s": statistics.median(plan_times),
+           "walklib_solve_min_s": min(solve_times), "walklib_plan_min_s": min(plan_times),
            "walklib_success_rate": ok_count / r_walklib, "walklib_violation": wl_violation,
            "walklib_ipopt_fallbacks": ipopt_fallbacks, "walklib_work": wl_work,
            "walklib_status": sol.status if sol is not None else "PlanError"}
@@ -250,7 +253,7 @@ def bench_terrain(name: str, walker: Walker, r_walklib: int, r_slsqp: int) -> di
         res = results[-1]
         rel = abs(res.total_work - wl_work) / wl_work if res.success else float("nan")
         row.update({
-            f"{key}_s": statistics.median(times),
+            f"{key}_s": statistics.median(times), f"{key}_min_s": min(times),
             f"{key}_success_rate": sum(r.success for r in results) / len(results),
             f"{key}_work": res.total_work, f"{key}_work_rel_diff": rel, f"{key}_violation": res.violation,
             f"{key}_nit": res.nit, f"{key}_nfev": res.nfev, f"{key}_message": res.message,
