@@ -19,8 +19,12 @@ from .walker import Walker
 from .terrain import Terrain, TERRAIN_NAMES
 from .plan import Plan, plan, STRATEGIES
 from .simulate import simulate
-from . import stepmap, units
+from .sweep import horizon_sweep
+from .persistence import persistence
+from .stance import stance_trajectory
+from . import datasets, stepmap, units
 
 __all__ = ["Walker", "Terrain", "TERRAIN_NAMES", "Plan", "plan", "STRATEGIES", "PlanError",
-           "simulate", "stepmap", "units"]
+           "simulate", "horizon_sweep", "persistence", "stance_trajectory", "datasets", "stepmap",
+           "units"]
 __version__ = "0.1.0"
