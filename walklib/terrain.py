@@ -43,7 +43,7 @@ class Terrain:
     >>> t = Terrain.named("U")
     >>> len(t), t.heights[5], t.heights[6], t.heights[-1]
     (13, 0.0, 0.075, 0.075)
-    >>> t.i[0], t.i[-1]
+    >>> int(t.i[0]), int(t.i[-1])
     (-6, 6)
     """
 

@@ -1,0 +1,17 @@
+"""Every public docstring example in walklib runs and prints what it says."""
+import doctest
+import importlib
+import pkgutil
+
+import pytest
+
+import walklib
+
+MODULES = sorted(m.name for m in pkgutil.iter_modules(walklib.__path__, "walklib.") if m.name != "walklib.__main__")
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_examples(name):
+    module = importlib.import_module(name)
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert result.failed == 0, f"{result.failed} docstring example(s) failed in {name}"
