@@ -27,7 +27,7 @@ _NOMINAL_TIME = {"min-work", "reactive", "horizon"}
 CONSTRAINT_TOL = 1e-6
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Plan:
     """A walk over a terrain: one row per step in :attr:`steps`, plus totals.
 

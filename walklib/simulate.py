@@ -28,7 +28,8 @@ def simulate(terrain: Terrain, impulses, walker: Walker | None = None,
              v0: float | None = None) -> pd.DataFrame:
     """Walk ``terrain`` with one push-off impulse per step, from the nominal mid-stance speed.
 
-    Returns the per-step table (columns :data:`STEP_COLUMNS`).
+    Returns the per-step table (columns :data:`STEP_COLUMNS`; ``table.attrs["units"]``
+    describes each column and its unit).
 
     Raises
     ------
@@ -68,7 +69,7 @@ def simulate(terrain: Terrain, impulses, walker: Walker | None = None,
     # Stride speed ending at footfall k: the step before the walk counts as nominal.
     prev_len = np.concatenate([[walker.step_length], lengths[:-1]])
     prev_tau = np.concatenate([[walker.step_time], tau[:-1]])
-    return pd.DataFrame({
+    table = pd.DataFrame({
         "i": terrain.i, "height": np.asarray(terrain.heights), "delta": deltas,
         "pushoff_impulse": impulses, "pushoff_work": rows["pushoff_work"],
         "collision_work": rows["collision_work"], "step_time": tau,
@@ -76,3 +77,5 @@ def simulate(terrain: Terrain, impulses, walker: Walker | None = None,
         "stride_speed": (lengths + prev_len) / (tau + prev_tau),
         "time_gain": walker.step_time * np.arange(1, n + 1) - np.cumsum(tau),
     })
+    table.attrs["units"] = dict(STEP_COLUMNS)
+    return table
