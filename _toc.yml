@@ -1,2 +1,9 @@
 format: jb-book
 root: book/intro
+parts:
+  - caption: The model
+    numbered: true
+    chapters:
+      - file: book/step_to_step
+      - file: book/optimal_plans
+      - file: book/finite_horizons

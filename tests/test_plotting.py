@@ -87,8 +87,8 @@ def test_plot_stance_puts_the_com_one_leg_length_above_the_ground():
     com = ax.lines[-1]
     np.testing.assert_allclose(com.get_xdata(), traj.com_x)
     np.testing.assert_allclose(com.get_ydata(), traj.com_y)
-    # one tread per footfall (the start foot plus one per step), rising to the up-step height
-    assert len(ground.get_xdata()) == len(plan("U").steps) + 1
+    # one tread per footfall (the start foot plus one per step), plus an end point on each side
+    assert len(ground.get_xdata()) == len(plan("U").steps) + 3
     assert ground.get_ydata()[0] == 0.0
     assert ground.get_ydata()[-1] == pytest.approx(Terrain.named("U").heights[-1])
     # each drawn leg is one leg length long

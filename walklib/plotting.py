@@ -104,7 +104,7 @@ def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=
 
 
 def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None):
-    """Several plans overlaid on the same panels, labelled with their work change from nominal.
+    """Several plans overlaid on the same panels, labelled with strategy (or horizon) and work change.
 
     Examples
     --------
@@ -114,7 +114,8 @@ def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work")
     ['min-work (+9.8% work)', 'reactive (+16.4% work)']
     """
     for p in plans:
-        axes = plot_plan(p, what, axes, label=f"{p.strategy} ({p.work_change_percent:+.1f}% work)")
+        name = p.strategy if p.horizon is None else f"horizon m={p.horizon}"
+        axes = plot_plan(p, what, axes, label=f"{name} ({p.work_change_percent:+.1f}% work)")
     axes[0].legend(fontsize="small")
     return axes
 
@@ -164,7 +165,10 @@ def plot_stance(trajectory, ax=None, legs_every=6):
     x, y, theta = (trajectory[c].to_numpy() for c in ("com_x", "com_y", "leg_angle"))
     foot_x, foot_y = x - np.sin(theta), y - np.cos(theta)
     feet = np.unique(np.round(np.column_stack([foot_x, foot_y]), 9), axis=0)
-    ax.step(feet[:, 0], feet[:, 1], where="mid", color="0.3", label="ground")
+    half = np.mean(np.diff(feet[:, 0])) / 2 if len(feet) > 1 else 0.4  # tread half-width beyond the end feet
+    ground_x = np.concatenate([[feet[0, 0] - half], feet[:, 0], [feet[-1, 0] + half]])
+    ground_y = np.concatenate([feet[:1, 1], feet[:, 1], feet[-1:, 1]])
+    ax.step(ground_x, ground_y, where="mid", color="0.3", label="ground")
     for k in range(0, len(x), legs_every):
         ax.plot([foot_x[k], x[k]], [foot_y[k], y[k]], color="tab:blue", alpha=0.25, linewidth=0.8)
     ax.plot(x, y, color="tab:red", label="centre of mass")
