@@ -27,12 +27,21 @@ Run from the project root::
     .venv/bin/python benchmarks/bench_plan.py            # full run (R = 20 / 5)
     .venv/bin/python benchmarks/bench_plan.py --quick    # fewer repeats
     .venv/bin/python benchmarks/bench_plan.py --json out.json
+
+OpenBLAS threads: SciPy's SLSQP calls LAPACK on tiny matrices; with OpenBLAS's
+default of one thread per CPU it burns about twice the CPU time, and on a busy
+2-core machine its wall time grows 2-3x. So this script sets
+``OPENBLAS_NUM_THREADS=1`` (unless already set) before NumPy is imported; that
+is the fair, faster setting for the baseline. walklib is not affected.
 """
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before NumPy / SciPy load OpenBLAS
+
 import argparse
 import json
-import os
 import platform
 import statistics
 import sys
@@ -159,14 +168,32 @@ def walklib_check(terrain: Terrain, walker: Walker, impulses) -> tuple[bool, flo
 # --------------------------------------------------------------------------------------------
 # Timing helpers and machine description
 # --------------------------------------------------------------------------------------------
+class Timings:
+    """Wall-clock (``time.perf_counter``) and CPU (``time.process_time``) times of repeated calls."""
+
+    def __init__(self):
+        self.wall, self.cpu = [], []
+
+    def call(self, fn):
+        w0, c0 = time.perf_counter(), time.process_time()
+        try:
+            return fn()
+        finally:
+            self.wall.append(time.perf_counter() - w0)
+            self.cpu.append(time.process_time() - c0)
+
+    def summary(self, key: str) -> dict:
+        """``{key}_s`` (median wall), ``{key}_min_s`` (min wall), ``{key}_cpu_s`` (median CPU)."""
+        return {f"{key}_s": statistics.median(self.wall), f"{key}_min_s": min(self.wall),
+                f"{key}_cpu_s": statistics.median(self.cpu)}
+
+
 def timed(fn, repeats: int):
-    """Call ``fn`` ``repeats`` times; (list of wall times in s, last result)."""
-    times, result = [], None
+    """Call ``fn`` ``repeats`` times; (Timings, last result)."""
+    t, result = Timings(), None
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return times, result
+        result = t.call(fn)
+    return t, result
 
 
 def machine_info() -> dict:
@@ -186,13 +213,15 @@ def machine_info() -> dict:
             "numpy": np.__version__, "scipy": scipy.__version__, "casadi": casadi.__version__,
             "walklib": walklib.__version__,
             "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", "(unset)"),
+            "OPENBLAS_NUM_THREADS": os.environ.get("OPENBLAS_NUM_THREADS", "(unset)"),
             "loadavg_1min_at_start": os.getloadavg()[0]}
 
 
 def machine_line(info: dict) -> str:
     return (f"Machine: {info['nproc']} CPUs ({info['cpu']}), Python {info['python']}, "
             f"NumPy {info['numpy']}, SciPy {info['scipy']}, CasADi {info['casadi']}, "
-            f"OPENBLAS_CORETYPE={info['OPENBLAS_CORETYPE']}; 1-min load average at start "
+            f"OPENBLAS_CORETYPE={info['OPENBLAS_CORETYPE']}, "
+            f"OPENBLAS_NUM_THREADS={info['OPENBLAS_NUM_THREADS']}; 1-min load average at start "
             f"{info['loadavg_1min_at_start']:.2f} (other processes share the CPUs)")
 
 
@@ -222,49 +251,50 @@ def bench_terrain(name: str, walker: Walker, r_walklib: int, r_slsqp: int) -> di
 
     # Warm: the raw solve and the whole plan.
     solves_before = dict(nlp.SOLVES)
-    solve_times, ok_count, sol = [], 0, None
+    solve_t, ok_count, sol = Timings(), 0, None
     for _ in range(r_walklib):
-        t0 = time.perf_counter()
         try:
-            sol = walklib_solve(terrain, walker)
+            sol = solve_t.call(lambda: walklib_solve(terrain, walker))
         except PlanError:
             sol = None
-        solve_times.append(time.perf_counter() - t0)
         ok_count += sol is not None and walklib_check(terrain, walker, sol.impulses)[0]
     ipopt_fallbacks = nlp.SOLVES["ipopt"] - solves_before["ipopt"]
-    plan_times, p = timed(lambda: walklib.plan(name, walker), r_walklib)
+    plan_t, p = timed(lambda: walklib.plan(name, walker), r_walklib)
     wl_ok, wl_violation, wl_work = walklib_check(terrain, walker, sol.impulses) if sol is not None else (
         False, float("nan"), float("nan"))
     assert abs(p.total_work - wl_work) <= 1e-12 * max(1.0, wl_work)  # plan and raw solve agree
 
     row = {"terrain": name, "N": n, "build_s": build_s, "first_call_s": first_call_s,
-           "walklib_solve_s": statistics.median(solve_times), "walklib_plan_s": statistics.median(plan_times),
-           "walklib_solve_min_s": min(solve_times), "walklib_plan_min_s": min(plan_times),
+           **solve_t.summary("walklib_solve"), **plan_t.summary("walklib_plan"),
            "walklib_success_rate": ok_count / r_walklib, "walklib_violation": wl_violation,
            "walklib_ipopt_fallbacks": ipopt_fallbacks, "walklib_work": wl_work,
            "walklib_status": sol.status if sol is not None else "PlanError"}
 
     for key, jac in (("slsqp", "scipy"), ("slsqp_batched", "batched")):
-        times, results = [], []
+        t, results = Timings(), []
         for _ in range(r_slsqp):
-            t0 = time.perf_counter()
-            results.append(slsqp_min_work(terrain, walker, jacobian=jac))
-            times.append(time.perf_counter() - t0)
+            results.append(t.call(lambda: slsqp_min_work(terrain, walker, jacobian=jac)))
         res = results[-1]
+        ok = all(r.success for r in results)
         rel = abs(res.total_work - wl_work) / wl_work if res.success else float("nan")
+        row.update(t.summary(key))
         row.update({
-            f"{key}_s": statistics.median(times), f"{key}_min_s": min(times),
             f"{key}_success_rate": sum(r.success for r in results) / len(results),
             f"{key}_work": res.total_work, f"{key}_work_rel_diff": rel, f"{key}_violation": res.violation,
             f"{key}_nit": res.nit, f"{key}_nfev": res.nfev, f"{key}_message": res.message,
-            f"{key}_speedup_solve": statistics.median(times) / row["walklib_solve_s"] if res.success else None,
-            f"{key}_speedup_plan": statistics.median(times) / row["walklib_plan_s"] if res.success else None,
+            # Speedups of walklib over SLSQP (None where SLSQP failed): by median wall time, the
+            # headline; by min wall time and by median CPU time, less sensitive to a busy machine.
+            f"{key}_speedup_solve": row[f"{key}_s"] / row["walklib_solve_s"] if ok else None,
+            f"{key}_speedup_solve_min": row[f"{key}_min_s"] / row["walklib_solve_min_s"] if ok else None,
+            f"{key}_speedup_solve_cpu": row[f"{key}_cpu_s"] / row["walklib_solve_cpu_s"] if ok else None,
+            f"{key}_speedup_plan": row[f"{key}_s"] / row["walklib_plan_s"] if ok else None,
         })
     if not row["slsqp_success_rate"] == 1:
         # What a user would try next: start from uniformly stronger push-offs (1.2 x nominal).
-        times, res = timed(lambda: slsqp_min_work(terrain, walker, p0=np.full(n, RESCUE_SCALE * walker.pushoff_impulse)),
-                           r_slsqp)
-        row.update({"rescue_scale": RESCUE_SCALE, "rescue_success": res.success, "rescue_s": statistics.median(times),
+        p0 = np.full(n, RESCUE_SCALE * walker.pushoff_impulse)
+        t, res = timed(lambda: slsqp_min_work(terrain, walker, p0=p0), r_slsqp)
+        stands = bool(np.isfinite(simulate_ends(p0, terrain.deltas(walker), walker)[0]))
+        row.update({"rescue_scale": RESCUE_SCALE, "rescue_success": res.success, "rescue_start_stands": stands, "rescue_s": statistics.median(t.wall),
                     "rescue_nit": res.nit, "rescue_work_rel_diff": abs(res.total_work - wl_work) / wl_work})
     return row
 
@@ -315,15 +345,26 @@ def markdown_tables(rows, robust, info, args) -> str:
             f"{sp(r['slsqp_speedup_solve'])} | {sp(r['slsqp_batched_speedup_solve'])} | {sp(r['slsqp_speedup_plan'])} | "
             f"{r['walklib_success_rate']:.0%} / {r['slsqp_success_rate']:.0%} / {r['slsqp_batched_success_rate']:.0%} | "
             f"{r['walklib_work']:.6f} | {rel(r['slsqp_work_rel_diff'])} | {r['slsqp_nit']} |")
+    def sp2(r, key):
+        vals = [r[f"{key}_speedup_solve"], r[f"{key}_speedup_solve_min"], r[f"{key}_speedup_solve_cpu"]]
+        return "fail" if vals[0] is None else " / ".join(f"{v:.0f}x" for v in vals)
+    lines += ["", "Speedup of walklib.nlp.solve by statistic: median wall / min wall / median CPU time "
+              "(CPU time is the least sensitive to other processes on the machine).", "",
+              "| terrain | walklib solve CPU (ms) | SLSQP CPU (ms) | batched CPU (ms) | vs SLSQP | vs SLSQP batched FD |",
+              "|---|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['terrain']} | {_ms(r['walklib_solve_cpu_s'])} | {_ms(r['slsqp_cpu_s'])} | "
+                     f"{_ms(r['slsqp_batched_cpu_s'])} | {sp2(r, 'slsqp')} | {sp2(r, 'slsqp_batched')} |")
     failures = [r for r in rows if r["slsqp_success_rate"] < 1 or r["slsqp_batched_success_rate"] < 1]
     if failures:
         lines.append("")
         for r in failures:
-            lines.append(f"SLSQP failed on {r['terrain']}: \"{r['slsqp_message']}\" after {r['slsqp_nit']} "
+            lines.append(f"- SLSQP failed on {r['terrain']}: \"{r['slsqp_message']}\" after {r['slsqp_nit']} "
                          f"iteration(s), constraint violation {r['slsqp_violation']:.3g} "
                          f"(NaN = the simulated walk falls back).")
             if "rescue_success" in r:
-                lines.append(f"  Restarted from {r['rescue_scale']} x nominal push-offs (the walk no longer falls), "
+                lines.append(f"- {r['terrain']} restarted from {r['rescue_scale']} x nominal push-offs (that walk "
+                             f"{'does not fall' if r['rescue_start_stands'] else 'falls too'}): "
                              f"SLSQP {'succeeds' if r['rescue_success'] else 'fails'} in {r['rescue_nit']} "
                              f"iterations, {_ms(r['rescue_s'])} ms, rel. work diff {r['rescue_work_rel_diff']:.1e}.")
     if robust:

@@ -19,6 +19,10 @@ Run from the project root::
 """
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as in bench_plan.py, before NumPy loads
+
 import argparse
 import json
 import sys
@@ -135,13 +139,13 @@ def markdown(cold, warm, resolve, info) -> str:
                  f"**{cold['wall_s']:.3f}** | **{warm['wall_s']:.3f}** | {warm['solve_s']:.3f} | "
                  f"{_ms(warm['solve_s'] / warm['n_solves'])} |")
     lines += ["",
-              f"Solves by method (warm): {warm['solves']}; cold: {cold['solves']}. "
+              f"- Solves by method (warm): {warm['solves']}; cold: {cold['solves']}. "
               f"Cold minus warm (solver builds, first calls): {cold['wall_s'] - warm['wall_s']:.3f} s.",
-              f"Warm: {warm['wall_s'] / warm['n_solves'] * 1e3:.3f} ms of sweep wall time per solve, "
+              f"- Warm: {warm['wall_s'] / warm['n_solves'] * 1e3:.3f} ms of sweep wall time per solve, "
               f"of which {warm['solve_s'] / warm['n_solves'] * 1e3:.3f} ms inside walklib.nlp.solve "
               f"({warm['solve_s'] / warm['wall_s']:.0%}); the rest is simulation, DataFrames and checks."]
     if resolve:
-        lines.append(f"Re-solve at every step (comparison, warm, walklib.nlp directly): {resolve['n_solves']} solves "
+        lines.append(f"- Re-solve at every step (comparison, warm, walklib.nlp directly): {resolve['n_solves']} solves "
                      f"for all horizons 2..N on all {n_all} terrains in {resolve['wall_s']:.3f} s "
                      f"({resolve['wall_s'] / resolve['n_solves'] * 1e3:.3f} ms per solve, no DataFrames); "
                      f"its push-offs differ from walklib's by at most "
