@@ -6,6 +6,16 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
+# The data (never committed) are read from WALKLIB_DATA_DIR; beside a checkout with ../shared
+# (these machines, CI) it defaults to that copy, and is made absolute so notebooks find it too.
+ifeq ($(origin WALKLIB_DATA_DIR), undefined)
+WALKLIB_DATA_DIR := $(wildcard ../shared/data/uneventerrainexperiment)
+endif
+ifneq ($(WALKLIB_DATA_DIR),)
+export WALKLIB_DATA_DIR := $(abspath $(WALKLIB_DATA_DIR))
+endif
+export MPLBACKEND ?= Agg
+
 .PHONY: book test bench clean
 
 $(STAMP): requirements.txt pyproject.toml
