@@ -7,3 +7,7 @@ parts:
       - file: book/step_to_step
       - file: book/optimal_plans
       - file: book/finite_horizons
+  - caption: The human data
+    numbered: true
+    chapters:
+      - file: book/human_data

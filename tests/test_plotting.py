@@ -116,3 +116,89 @@ def test_plot_horizon_sweep_without_plans_has_only_the_summary_panels():
     axes = plot_horizon_sweep(table)
     assert len(axes) == 2
     assert axes[1].lines[0].get_ydata().tolist() == table.corr_full.tolist()
+
+
+# --- human data (Darici & Kuo, kuo-lab/uneventerrainexperiment, CC BY 4.0) ---------------------
+
+import pandas as pd  # noqa: E402
+
+from walklib.datasets import load_human  # noqa: E402
+from walklib.plotting import (human_speed_profile, plot_human_speeds, plot_human_subjects,  # noqa: E402
+                              plot_human_terrains)
+
+
+@pytest.fixture(scope="module")
+def toy_human():
+    """Two subjects, three steps; subject 2 is 0.2 m/s faster with the same fluctuation but doubled."""
+    speed = {1: [1.0, 1.1, 0.9], 2: [1.2, 1.4, 1.0]}
+    return pd.DataFrame([dict(terrain="X", set=1, subject=s, i=i, time_s=0.5 * i + 0.1 * (s - 1),
+                              speed_mps=speed[s][k]) for s in (1, 2) for k, i in enumerate((-1, 0, 1))])
+
+
+@pytest.fixture(scope="module")
+def human():
+    return load_human()
+
+
+def _band_limits(collection):
+    """Lowest and highest y of a fill_between band."""
+    y = collection.get_paths()[0].vertices[:, 1]
+    return y.min(), y.max()
+
+
+def test_human_speed_profile_separates_total_and_fluctuation_spread(toy_human):
+    profile = human_speed_profile(toy_human, "X")
+    np.testing.assert_allclose(profile["mean"], [1.1, 1.25, 0.95])
+    np.testing.assert_allclose(profile.time_s, [-0.45, 0.05, 0.55])  # mean footfall times
+    np.testing.assert_allclose(profile.sd_total, np.std([[1.0, 1.2], [1.1, 1.4], [0.9, 1.0]], axis=1, ddof=1))
+    # fluctuations about each subject's own mean: (0, .1, -.1) and (0, .2, -.2)
+    np.testing.assert_allclose(profile.sd_fluctuation, np.std([[0, 0], [0.1, 0.2], [-0.1, -0.2]], axis=1, ddof=1))
+    assert profile.subjects.tolist() == [2, 2, 2]
+
+
+def test_human_speed_profile_rejects_an_unknown_terrain(toy_human):
+    with pytest.raises(ValueError, match="No rows for terrain 'U'"):
+        human_speed_profile(toy_human, "U")
+
+
+def test_plot_human_subjects_draws_every_subject_against_its_own_times(toy_human):
+    ax = plot_human_subjects(toy_human, "X")
+    lines = _data_lines(ax)
+    assert len(lines) == 2
+    for line, (_, rows) in zip(lines, toy_human.groupby("subject")):
+        np.testing.assert_allclose(line.get_xdata(), rows.time_s)
+        np.testing.assert_allclose(line.get_ydata(), rows.speed_mps)
+    assert ax.get_xlabel() == "time $t$ (s)"
+
+
+def test_plot_human_speeds_draws_the_mean_and_both_bands(toy_human):
+    ax = plot_human_speeds(toy_human, "X", x="i")
+    profile = human_speed_profile(toy_human, "X")
+    (mean,) = _data_lines(ax)
+    np.testing.assert_array_equal(mean.get_xdata(), [-1, 0, 1])
+    np.testing.assert_allclose(mean.get_ydata(), profile["mean"])
+    total, fluctuation = ax.collections
+    for band, sd in ((total, profile.sd_total), (fluctuation, profile.sd_fluctuation)):
+        low, high = _band_limits(band)
+        assert low == pytest.approx((profile["mean"] - sd).min())
+        assert high == pytest.approx((profile["mean"] + sd).max())
+    # the fluctuation band is narrower: the subjects' different overall speeds are removed
+    assert np.all(profile.sd_fluctuation <= profile.sd_total)
+
+
+def test_plot_human_speeds_on_the_data_centres_on_the_mean_of_the_subjects(human):
+    ax = plot_human_speeds(human, "U")
+    (mean,) = _data_lines(ax)
+    up = human[human.terrain == "U"]
+    np.testing.assert_allclose(mean.get_ydata(), up.groupby("i").speed_mps.mean())
+    np.testing.assert_allclose(mean.get_xdata(), up.groupby("i").time_s.mean())
+    assert np.asarray(mean.get_xdata())[list(up.i.unique()).index(0)] == 0.0  # t = 0 at i = 0
+
+
+def test_plot_human_terrains_has_one_column_per_terrain_and_the_files_subject_counts(human):
+    terrains = ["control1", "D&UD", "P"]
+    axes = plot_human_terrains(human, terrains)
+    assert axes.shape == (2, 3)
+    assert [len(_data_lines(ax)) for ax in axes[0]] == [12, 11, 11]  # D&UD has 11 subjects in the files
+    assert [len(_data_lines(ax)) for ax in axes[1]] == [1, 1, 1]
+    assert [ax.get_title() for ax in axes[0]] == ["Control (set 1)", "D&UD", "P"]
