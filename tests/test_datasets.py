@@ -314,3 +314,15 @@ def test_download_failure(serve, download_env, monkeypatch):
     assert message.startswith(f"Could not download modelData.mat from {url}/modelData.mat")
     assert "set WALKLIB_DATA_DIR" in message
     assert not (cache / "modelData.mat").exists()
+
+
+def test_per_trial_table_carries_the_walking_times(real_data):
+    trials = datasets.load_trials(per_trial=True)
+    times = datasets.load_walking_times()
+    control = trials[trials.terrain == "control1"]
+    # every recorded walking time lands on exactly its trial, and only where the files have one
+    per_trial = control.groupby(["subject", "trial"]).walking_time_s.agg(["first", "nunique"])
+    assert (per_trial["nunique"] == 1).all() and len(per_trial) == len(times)
+    merged = times.set_index(["subject", "trial"]).walking_time_s
+    assert np.allclose(per_trial["first"].loc[merged.index], merged)
+    assert trials.loc[trials.terrain != "control1", "walking_time_s"].isna().all()

@@ -257,7 +257,10 @@ def load_trials(per_trial=False):
     per_trial : bool
         False (default): subject means (the files' ``*Means`` /
         ``meanSpeedsAll`` arrays). True: every trial (the ``*Indv`` cells),
-        with an extra column ``trial`` (1-based within subject).
+        with an extra column ``trial`` (1-based within subject) and
+        ``walking_time_s`` (s, that trial's walking time where the files
+        record one, i.e. the set-1 level control; NaN elsewhere; see
+        :func:`load_walking_times`).
 
     Returns
     -------
@@ -289,7 +292,10 @@ def load_trials(per_trial=False):
             cols = {c: np.atleast_2d(cell[s].T).T for c, cell in cells.items()}
             i = _step_index(cols["footfall_time_s"], f"{what} subject {s + 1}")
             frames.append(_tidy(terrain, i, cols, unit="trial", subject=s + 1))
-    return pd.concat(frames, ignore_index=True)
+    table = pd.concat(frames, ignore_index=True)
+    if per_trial:
+        table = table.merge(load_walking_times(), on=["terrain", "set", "subject", "trial"], how="left")
+    return table
 
 
 def load_walking_times():
