@@ -11,3 +11,4 @@ parts:
     numbered: true
     chapters:
       - file: book/human_data
+      - file: book/model_vs_human

@@ -202,3 +202,125 @@ def test_plot_human_terrains_has_one_column_per_terrain_and_the_files_subject_co
     assert [len(_data_lines(ax)) for ax in axes[0]] == [12, 11, 11]  # D&UD has 11 subjects in the files
     assert [len(_data_lines(ax)) for ax in axes[1]] == [1, 1, 1]
     assert [ax.get_title() for ax in axes[0]] == ["Control (set 1)", "D&UD", "P"]
+
+
+# --- the model against the human data (Figs 7-8) ----------------------------------------------
+
+from scipy import stats as st  # noqa: E402
+
+from walklib import stats  # noqa: E402
+from walklib.datasets import human_matrix  # noqa: E402
+from walklib.likelihood import LikelihoodRatio, log_likelihood_ratio  # noqa: E402
+from walklib.plotting import (TERRAIN_COLORS, demeaned_speeds, mean_horizon_correlation,  # noqa: E402
+                              plot_correlation_bars, plot_fluctuation_scatter, plot_horizon_correlations,
+                              plot_log_likelihood_null, plot_model_vs_human)
+
+
+def _not_zero(ax):
+    return [line for line in ax.lines if line.get_gid() not in ("zero", "first-uneven")]
+
+
+@pytest.fixture(scope="module")
+def toy_pair():
+    """A model of three steps and two subjects: one follows it exactly, one is faster and doubled."""
+    model = np.array([0.47, 0.50, 0.44])
+    return model, np.column_stack([model * 3, 2 + 6 * model])
+
+
+def test_demeaned_speeds_removes_each_subjects_own_mean(toy_pair):
+    model, speeds = toy_pair
+    m, h = demeaned_speeds(model, speeds)
+    np.testing.assert_allclose(m, model - model.mean())
+    np.testing.assert_allclose(h.mean(axis=0), 0, atol=1e-12)
+    np.testing.assert_allclose(h, np.column_stack([3 * m, 6 * m]), atol=1e-12)
+    with pytest.raises(ValueError, match="one row per model step"):
+        demeaned_speeds(model[:2], speeds)
+
+
+def test_plot_model_vs_human_draws_model_and_human_mean_with_fluctuation_band(toy_pair):
+    model, speeds = toy_pair
+    corr = stats.Correlation(0.53, (0.40, 0.64), 1e-12, 6)
+    top, bottom = plot_model_vs_human(model, speeds, i=[-1, 0, 1], correlation=corr, title="X")
+    (m_line, m_mean) = _not_zero(top)
+    np.testing.assert_allclose(m_line.get_ydata(), model)
+    np.testing.assert_array_equal(m_line.get_xdata(), [-1, 0, 1])
+    assert m_mean.get_ydata()[0] == pytest.approx(model.mean())   # the model's overall speed
+    h_line, h_mean = _not_zero(bottom)
+    np.testing.assert_allclose(h_line.get_ydata(), speeds.mean(axis=1))
+    assert h_mean.get_ydata()[0] == pytest.approx(speeds.mean())   # the humans' overall speed
+    # the band is ±1 s.d. across subjects of the de-meaned speeds, centred on the mean
+    sd = demeaned_speeds(model, speeds)[1].std(axis=1, ddof=1)
+    low, high = _band_limits(bottom.collections[0])
+    assert low == pytest.approx((speeds.mean(axis=1) - sd).min())
+    assert high == pytest.approx((speeds.mean(axis=1) + sd).max())
+    assert top.get_title() == "X  ρ = 0.53 ± 0.12*"             # rho ± half the 95 % CI, * for P < 0.05
+    assert top.get_xlim() == bottom.get_xlim()
+
+
+def test_plot_model_vs_human_without_significance_has_no_star(toy_pair):
+    corr = stats.Correlation(0.1, (-0.2, 0.4), 0.5, 6)
+    top, _ = plot_model_vs_human(*toy_pair, correlation=corr)
+    assert top.get_title() == "ρ = 0.10 ± 0.30"
+
+
+def test_plot_fluctuation_scatter_points_give_walklibs_correlation():
+    speeds, _ = human_matrix("U")
+    model = stats.model_speeds("U")
+    ax = plot_fluctuation_scatter(model, speeds, label="U")
+    lines = _not_zero(ax)
+    assert len(lines) == speeds.shape[1]                         # one line per subject
+    x = np.concatenate([line.get_xdata() for line in lines])
+    y = np.concatenate([line.get_ydata() for line in lines])
+    assert st.pearsonr(x, y).statistic == pytest.approx(stats.model_human_correlation("U").rho, abs=1e-12)
+    np.testing.assert_allclose(lines[0].get_ydata(), speeds[:, 0] - speeds[:, 0].mean())
+
+
+def test_plot_correlation_bars_draws_rho_ci_stars_and_mean():
+    corr = {"U": stats.Correlation(0.5, (0.4, 0.62), 1e-10, 156),
+            "C1": stats.Correlation(0.1, (-0.05, 0.25), 0.2, 308)}
+    ax = plot_correlation_bars(corr)
+    assert [p.get_height() for p in ax.patches] == [0.5, 0.1]
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["U", "C1"]
+    assert ax.patches[0].get_facecolor()[:3] == pytest.approx(TERRAIN_COLORS["U"])
+    (bars,) = [c for c in ax.collections]                        # the error bars: one segment per terrain
+    ends = np.array([seg[:, 1] for seg in bars.get_segments()])
+    np.testing.assert_allclose(ends, [[0.4, 0.62], [-0.05, 0.25]])
+    assert [t.get_text() for t in ax.texts] == ["*"]              # only U is significant
+    assert ax.lines[-1].get_ydata()[0] == pytest.approx(0.3)
+    assert ax.get_legend().get_texts()[0].get_text() == "mean ρ = 0.30"
+
+
+def test_plot_log_likelihood_null_histograms_every_shuffle():
+    ratio = log_likelihood_ratio("U", n_shuffles=200, seed=3, progress=False)
+    ax = plot_log_likelihood_null(ratio, bins=20)
+    assert len(ax.patches) == 20
+    assert sum(p.get_height() for p in ax.patches) == 200
+    assert ax.lines[0].get_xdata()[0] == ratio.log_likelihood
+    left = min(p.get_x() for p in ax.patches)
+    right = max(p.get_x() + p.get_width() for p in ax.patches)
+    null = ratio.log_likelihood - ratio.llr
+    assert left == pytest.approx(null.min()) and right == pytest.approx(null.max())
+    assert f"{ratio.mean:.0f} ± {ratio.sd:.0f}" in ax.get_title()
+
+
+def _series(values, full):
+    s = pd.Series(values, dtype=float)
+    s.attrs["full"] = full
+    return s
+
+
+def test_mean_horizon_correlation_uses_the_full_horizon_beyond_a_terrains_length():
+    rhos = {"short": _series({2: 0.0, 3: 0.6}, 0.6), "long": _series({2: 0.2, 3: 0.3, 4: 0.4, 5: 0.5}, 0.5)}
+    mean = mean_horizon_correlation(rhos)
+    np.testing.assert_allclose(mean.to_numpy(), [0.1, 0.45, 0.5, 0.55])
+    assert mean.index.tolist() == [2, 3, 4, 5] and mean.attrs["full"] == pytest.approx(0.55)
+
+
+def test_plot_horizon_correlations_draws_every_terrain_and_the_mean():
+    rhos = {"U": _series({2: -0.5, 3: 0.5}, 0.5), "P": _series({2: 0.1, 3: 0.2, 4: 0.3}, 0.3)}
+    ax = plot_horizon_correlations(rhos)
+    u, p, mean = _not_zero(ax)
+    assert [u.get_label(), p.get_label(), mean.get_label()] == ["U", "P", "mean"]
+    np.testing.assert_allclose(u.get_ydata(), [-0.5, 0.5])
+    np.testing.assert_allclose(mean.get_ydata(), mean_horizon_correlation(rhos).to_numpy())
+    assert matplotlib.colors.to_rgb(u.get_color()) == pytest.approx(TERRAIN_COLORS["U"])
