@@ -7,7 +7,7 @@ import pytest
 
 import walklib
 
-MODULES = sorted(m.name for m in pkgutil.iter_modules(walklib.__path__, "walklib.") if m.name != "walklib.__main__")
+MODULES = sorted(m.name for m in pkgutil.walk_packages(walklib.__path__, "walklib.") if m.name != "walklib.__main__")
 
 
 @pytest.mark.parametrize("name", MODULES)

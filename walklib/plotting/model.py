@@ -1,0 +1,235 @@
+"""Figures of the model: terrains, plans, the step map, stance motion and horizon sweeps.
+
+Per-step quantities are plotted against the paper's step index ``i``
+(0 = first uneven footfall, marked by a dashed line).
+
+Examples
+--------
+>>> import matplotlib
+>>> matplotlib.use("Agg")
+>>> from walklib import plan
+>>> axes = plot_plan(plan("U"))
+>>> len(axes)
+3
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.cm import ScalarMappable
+from matplotlib.colors import ListedColormap, Normalize
+from matplotlib.ticker import MaxNLocator
+
+from .. import stepmap
+from ..walker import Walker
+from ._common import FIRST_UNEVEN, axes_or_new, mark_first_uneven
+
+#: Axis labels (with units) of the per-step columns of a plan.
+LABELS = {
+    "height": "height $b_i$ ($L$)",
+    "delta": r"landing angle $\delta_i$ (rad)",
+    "pushoff_impulse": r"push-off impulse ($\sqrt{gL}$)",
+    "pushoff_work": "push-off work ($MgL$)",
+    "collision_work": "collision work ($MgL$)",
+    "step_time": r"step time ($\sqrt{L/g}$)",
+    "midstance_speed": r"mid-stance speed $v_i$ ($\sqrt{gL}$)",
+    "stride_speed": r"stride speed ($\sqrt{gL}$)",
+    "time_gain": r"time gain ($\sqrt{L/g}$)",
+}
+#: Horizon colours, light (short) to dark (long): the upper 70 % of matplotlib's Blues.
+HORIZON_CMAP = ListedColormap(plt.cm.Blues(np.linspace(0.3, 1.0, 256)), name="horizons")
+
+
+def _per_step(ax, plan, column, **style):
+    """One plan's column against step index i, dots joined by lines; marks i = 0 once."""
+    style = {"marker": "o", "markersize": 3, **style}
+    (line,) = ax.plot(plan.steps.i, plan.steps[column], **style)
+    mark_first_uneven(ax)
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # steps are whole numbers
+    ax.set_ylabel(LABELS.get(column, column))
+    return line
+
+
+def plot_terrain(terrain, ax=None, **style):
+    """Footfall heights of a terrain as steps against the step index i.
+
+    Examples
+    --------
+    >>> from walklib import Terrain
+    >>> ax = plot_terrain(Terrain.named("P"))
+    >>> ax.get_ylabel()
+    'height $b_i$ ($L$)'
+    """
+    ax = axes_or_new(ax)
+    ax.step(terrain.i, terrain.heights, where="mid", **{"color": "0.3", **style})
+    ax.set(xlabel="step $i$", ylabel=LABELS["height"], title=terrain.name)
+    return ax
+
+
+def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None, **style):
+    """Stacked panels of per-step quantities of a plan against step i (like the paper's Fig. 2).
+
+    Parameters
+    ----------
+    plan : walklib.Plan
+    what : sequence of str
+        Columns of ``plan.steps``, one panel each, top to bottom.
+    axes : sequence of Axes, optional
+        One per column; pass the returned axes again to overlay another plan.
+    **style
+        Passed to ``Axes.plot`` (for example ``label``, ``color``).
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+
+    Examples
+    --------
+    >>> from walklib import plan
+    >>> axes = plot_plan(plan("P"), what=("midstance_speed",))
+    >>> axes[0].get_xlabel()
+    'step $i$'
+    """
+    if axes is None:
+        _, axes = plt.subplots(len(what), 1, sharex=True, figsize=(6, 1.8 * len(what) + 0.6), squeeze=False)
+    axes = np.ravel(axes)
+    for ax, column in zip(axes, what):
+        _per_step(ax, plan, column, **style)
+    axes[-1].set_xlabel("step $i$")
+    return axes
+
+
+def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None):
+    """Several plans overlaid on the same panels, labelled with strategy (or horizon) and work change.
+
+    Examples
+    --------
+    >>> from walklib import plan
+    >>> axes = plot_strategies([plan("U"), plan("U", strategy="reactive")], what=("pushoff_work",))
+    >>> [t.get_text() for t in axes[0].get_legend().get_texts()]
+    ['min-work (+9.8% work)', 'reactive (+16.4% work)']
+    """
+    for p in plans:
+        name = p.strategy if p.horizon is None else f"horizon m={p.horizon}"
+        axes = plot_plan(p, what, axes, label=f"{name} ({p.work_change_percent:+.1f}% work)")
+    axes[0].legend(fontsize="small")
+    return axes
+
+
+def plot_step_map(walker=None, impulses=None, deltas=(0.0,), ax=None, speeds=None):
+    """The step-to-step map: next mid-stance speed against this one, for push-offs and landing angles.
+
+    Draws one curve per (impulse, delta) pair and the identity line; a curve
+    crosses the identity at a fixed point (a steady gait). Curves stop where
+    the walker falls back before mid-stance.
+
+    Examples
+    --------
+    >>> ax = plot_step_map(impulses=[0.2, 0.26], deltas=[0.0])
+    >>> len(ax.lines)          # two curves and the identity
+    3
+    """
+    walker = walker or Walker()
+    impulses = [walker.pushoff_impulse] if impulses is None else impulses
+    speeds = np.linspace(0.05, 0.8, 200) if speeds is None else np.asarray(speeds)
+    ax = axes_or_new(ax)
+    for impulse in impulses:
+        for delta in deltas:
+            nxt = stepmap.step(speeds, impulse, delta, walker.alpha).next_midstance_speed
+            ax.plot(speeds, nxt, label=f"$P$ = {impulse:.3f}, $\\delta$ = {delta:+.3f}")
+    ax.plot(speeds, speeds, color="0.6", linestyle=":", label="$v_{i+1} = v_i$")
+    ax.set(xlabel=r"mid-stance speed $v_i$ ($\sqrt{gL}$)", ylabel=r"next mid-stance speed $v_{i+1}$ ($\sqrt{gL}$)")
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_stance(trajectory, ax=None, legs_every=6):
+    """Centre-of-mass path and stance legs of a :func:`walklib.stance.stance_trajectory`, over the ground.
+
+    The feet are recovered from the COM and the leg angle (the leg has unit
+    length); the ground is drawn as a level tread under each footfall.
+
+    Examples
+    --------
+    >>> from walklib import plan
+    >>> from walklib.stance import stance_trajectory
+    >>> ax = plot_stance(stance_trajectory(plan("U")))
+    >>> ax.get_aspect()
+    1.0
+    """
+    ax = axes_or_new(ax, figsize=(9, 2.6))
+    x, y, theta = (trajectory[c].to_numpy() for c in ("com_x", "com_y", "leg_angle"))
+    foot_x, foot_y = x - np.sin(theta), y - np.cos(theta)
+    feet = np.unique(np.round(np.column_stack([foot_x, foot_y]), 9), axis=0)
+    half = np.mean(np.diff(feet[:, 0])) / 2 if len(feet) > 1 else 0.4  # tread half-width beyond the end feet
+    ground_x = np.concatenate([[feet[0, 0] - half], feet[:, 0], [feet[-1, 0] + half]])
+    ground_y = np.concatenate([feet[:1, 1], feet[:, 1], feet[-1:, 1]])
+    ax.step(ground_x, ground_y, where="mid", color="0.3", label="ground")
+    for k in range(0, len(x), legs_every):
+        ax.plot([foot_x[k], x[k]], [foot_y[k], y[k]], color="tab:blue", alpha=0.25, linewidth=0.8)
+    ax.plot(x, y, color="tab:red", label="centre of mass")
+    ax.set(xlabel="forward position ($L$)", ylabel="height ($L$)", aspect="equal")
+    ax.legend(fontsize="small", loc="lower right")
+    return ax
+
+
+def _vs_horizon(ax, table, column, reference=None, reference_label=None):
+    ax.plot(table.horizon, table[column], marker="o", color="k")
+    if reference is not None:
+        ax.axhline(reference, color="0.6", linestyle="--", label=reference_label)
+        ax.legend(fontsize="small")
+    ax.set_xlabel("horizon $m$ (steps)")
+
+
+def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed", axes=None):
+    """The paper's Fig. 4: finite-horizon plans compared with the full horizon.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        From :func:`walklib.sweep.horizon_sweep`.
+    plans : dict, optional
+        ``{m: Plan, "full": Plan}`` from ``horizon_sweep(..., return_plans=True)``.
+        With plans, panels A and B show speed and push-off work per step for
+        each horizon (light to dark) and the full horizon (gray).
+    horizons : sequence of int, optional
+        Which horizons to draw in panels A and B; default all in ``plans``.
+    speed : str
+        The speed column of panel A.
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+        ``[A, B, C, D]`` with plans, ``[C, D]`` without: C is work per step
+        against m, D the correlation of the speeds with the full horizon.
+
+    Examples
+    --------
+    >>> from walklib.sweep import horizon_sweep
+    >>> table = horizon_sweep("U", horizons=[2, 4], progress=False)
+    >>> len(plot_horizon_sweep(table))
+    2
+    """
+    n_panels = 2 if plans is None else 4
+    if axes is None:
+        _, axes = plt.subplots(n_panels // 2, 2, figsize=(9, 3.2 * n_panels // 2), squeeze=False,
+                               constrained_layout=True)
+    axes = np.ravel(axes)
+    full = None if plans is None else plans.get("full")
+    if plans is not None:
+        horizons = sorted(m for m in plans if m != "full") if horizons is None else list(horizons)
+        norm = Normalize(min(horizons), max(horizons))
+        for column, ax in zip((speed, "pushoff_work"), axes[:2]):
+            if full is not None:
+                _per_step(ax, full, column, color="0.6", linewidth=3, label="full horizon")
+            for m in horizons:
+                _per_step(ax, plans[m], column, color=HORIZON_CMAP(norm(m)), label=f"$m$ = {m}")
+            ax.set_xlabel("step $i$")
+        axes[0].figure.colorbar(ScalarMappable(norm, HORIZON_CMAP), ax=list(axes[:2]), label="horizon $m$")
+    ref = None if full is None else full.total_work / len(full.steps)
+    _vs_horizon(axes[-2], table, "work_per_step", ref, "full horizon")
+    axes[-2].set_ylabel("work per step ($MgL$)")
+    _vs_horizon(axes[-1], table, "corr_full", 0.9, r"$\rho = 0.9$")
+    axes[-1].set_ylabel("correlation with full horizon")
+    for ax, letter in zip(axes, "ABCD" if plans is not None else "CD"):
+        ax.set_title(letter, loc="left", fontweight="bold")
+    return axes
