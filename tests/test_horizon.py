@@ -86,3 +86,10 @@ def test_custom_terrain_sweep():
     t = Terrain.from_heights([0.05, 0.1, 0.05, 0.0], pad=4)
     table = horizon_sweep(t, horizons=[2, 6, len(t)], progress=False)
     assert table.corr_full.iloc[-1] == pytest.approx(1.0)
+
+
+def test_progress_bar_is_shown_on_request_and_not_by_default_when_piped(capsys):
+    horizon_sweep("U", horizons=[2, 3], progress=True)
+    assert "horizons on U" in capsys.readouterr().err
+    horizon_sweep("U", horizons=[2, 3])  # pytest's stderr is not a terminal
+    assert capsys.readouterr().err == ""
