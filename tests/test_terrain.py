@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from walklib import Terrain, Walker
+from walklib import Terrain, Walker, plan
 from walklib.terrain import HEIGHT_UNIT
 
 # Data README: number of uneven footfalls per terrain (padded with 6 level steps each side).
@@ -49,12 +49,30 @@ def test_from_heights_keeps_last_height_in_padding():
     ([], "terrain 'custom' has no uneven footfalls: give at least one height."),
     ([0.1, float("nan")], "terrain 'custom' has a non-finite height at step i=1: every height must be a finite number"),
     ([float("inf")], "terrain 'custom' has a non-finite height at step i=0"),
-    ([0.9], "the height change of +0.9 L at step i=0 is larger than the step length 0.7972 L"),
+    ([0.2, -1.0], "the height change of -1.2 L at step i=1 is a leg length or more"),
     (["a"], "terrain heights must be numbers"),
 ])
 def test_invalid_heights(heights, message):
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)").replace("+", r"\+")):
         Terrain.from_heights(heights)
+
+
+def test_height_change_beyond_the_walkers_step_length():
+    t = Terrain.from_heights([0.9])  # a terrain on its own is fine: it depends on who walks it
+    with pytest.raises(ValueError, match=r"the height change of \+0\.9 L at step i=0 is larger than the step "
+                                         r"length 0\.7972 L; no pendulum can step that far up or down"):
+        t.deltas(Walker())
+    with pytest.raises(ValueError, match="larger than the step length"):
+        plan(t)
+
+
+def test_a_longer_stepping_walker_can_take_a_bigger_step():
+    t = Terrain.from_heights([0.4])
+    with pytest.raises(ValueError, match="beyond the walker's alpha"):
+        t.deltas(Walker())
+    long_legs = Walker(alpha=0.6, midstance_speed=0.6)  # step length 1.13 L, height limit 0.64 L
+    assert abs(t.deltas(long_legs)[6]) < long_legs.alpha
+    assert plan(t, long_legs).steps.midstance_speed.iloc[-1] == pytest.approx(0.6, abs=1e-6)
 
 
 def test_step_beyond_alpha_is_rejected():

@@ -59,7 +59,12 @@ class Terrain:
             bad = int(np.flatnonzero(~np.isfinite(h))[0]) - self.pad
             raise ValueError(f"terrain {self.name!r} has a non-finite height at step i={bad}: "
                              "every height must be a finite number (in leg lengths).")
-        self.height_changes()  # validate against the nominal walker's step length
+        db = np.diff(np.concatenate([[0.0], h]))
+        if np.any(np.abs(db) >= 1.0):
+            k = int(np.flatnonzero(np.abs(db) >= 1.0)[0])
+            raise ValueError(
+                f"terrain {self.name!r}: the height change of {db[k]:+.4g} L at step i={k - self.pad} is a "
+                "leg length or more; no inverted pendulum can step that far. Heights are in leg lengths.")
         object.__setattr__(self, "heights", tuple(float(x) for x in h))
 
     # --- constructors ------------------------------------------------------
@@ -123,7 +128,11 @@ class Terrain:
         return np.arange(len(self)) - self.pad
 
     def height_changes(self, walker: Walker | None = None) -> np.ndarray:
-        """Height change ``b_k - b_(k-1)`` at each footfall (L), checked against the walker's step length."""
+        """Height change ``b_k - b_(k-1)`` at each footfall (L), checked against the walker's step length.
+
+        The walker (default: the paper's) is needed because whether a terrain can
+        be walked depends on its step length and ``alpha``.
+        """
         walker = walker or Walker()
         h = np.asarray(self.heights, dtype=float)
         db = np.diff(np.concatenate([[0.0], h]))

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 from . import stepmap
@@ -45,7 +46,7 @@ class Walker:
     def __post_init__(self):
         for name in ("alpha", "midstance_speed"):
             value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
                 raise ValueError(f"Walker {name} must be a positive finite number, got {value!r}.")
         if self.alpha >= math.pi / 4:
             raise ValueError(f"Walker alpha must be below pi/4 (legs at most 90 degrees apart), got {self.alpha!r}.")
