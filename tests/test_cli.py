@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from walklib import plan
+from walklib import Walker, plan
 from walklib.cli import main
 from walklib.simulate import STEP_COLUMNS
 
@@ -20,9 +20,11 @@ def test_plan_json(capsys):
     status, out, err = run(capsys, "plan", "--terrain", "P", "--json")
     assert status == 0 and err == ""
     d = json.loads(out)
-    assert set(d) == {"terrain", "strategy", "horizon", "nominal", "total_work", "nominal_work",
+    assert set(d) == {"terrain", "strategy", "horizon", "walker", "nominal", "total_work", "nominal_work",
                       "work_change_percent", "total_time", "nominal_time", "steps"}
-    assert set(d["nominal"]) == {"pushoff_work", "step_time", "stride_speed"}
+    assert d["nominal"] == pytest.approx(Walker().nominal(), rel=1e-15)
+    assert d["walker"] == {"alpha": 0.41, "midstance_speed": 0.44, "pendulum": "linear",
+                           "step_length_exponent": 0.0}
     assert d["terrain"] == "P" and d["strategy"] == "min-work" and d["horizon"] is None
     assert len(d["steps"]) == 21 and set(d["steps"][0]) == set(STEP_COLUMNS)
     assert d["work_change_percent"] == pytest.approx(plan("P").work_change_percent, abs=1e-9)
@@ -89,3 +91,35 @@ def test_console_script_has_no_traceback():
     good = subprocess.run([sys.executable, "-m", "walklib", "plan", "--terrain", "U", "--json"],
                           capture_output=True, text=True)
     assert good.returncode == 0 and json.loads(good.stdout)["terrain"] == "U"
+
+
+def test_plan_json_reports_the_exact_pendulums_nominal_gait(capsys):
+    status, out, err = run(capsys, "plan", "--terrain", "U", "--pendulum", "nonlinear", "--json")
+    assert status == 0 and err == ""
+    d = json.loads(out)
+    exact, linear = Walker(pendulum="nonlinear"), Walker()
+    assert d["walker"]["pendulum"] == "nonlinear"
+    assert d["nominal"] == pytest.approx(exact.nominal(), rel=1e-15)
+    # not the linear walker's: the exact pendulum falls more slowly, so its nominal step is longer
+    assert d["nominal"]["step_time"] > linear.step_time + 1e-4
+    assert d["nominal_time"] == pytest.approx(13 * exact.step_time, rel=1e-15)
+    assert d["total_time"] == pytest.approx(d["nominal_time"], abs=1e-6)
+    assert d["steps"][-1]["midstance_speed"] == pytest.approx(exact.midstance_speed, abs=1e-6)
+
+
+def test_plan_with_speed_dependent_step_length(capsys):
+    status, out, _ = run(capsys, "plan", "--terrain", "U", "--step-length-exponent", "0.42", "--csv")
+    lines = out.strip().splitlines()
+    assert status == 0 and lines[0] == ",".join(STEP_COLUMNS)
+    lengths = [float(dict(zip(STEP_COLUMNS, row.split(",")))["step_length"]) for row in lines[1:]]
+    assert max(lengths) - min(lengths) > 1e-3    # the step length changes with speed
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["--pendulum", "exact"], "argument --pendulum: invalid choice: 'exact' (choose from 'linear', 'nonlinear')"),
+    (["--step-length-exponent", "1.5"], "Walker step_length_exponent must be a number from 0"),
+])
+def test_bad_model_options_are_one_line_errors(capsys, argv, message):
+    status, out, err = run(capsys, "plan", "--terrain", "U", *argv)
+    assert status == 2 and out == "" and err.count("\n") == 1
+    assert err.startswith("walklib: error: ") and message in err

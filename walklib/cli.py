@@ -10,6 +10,8 @@ import math
 import sys
 
 from .errors import PlanError
+from .steplength import PREFERRED_EXPONENT
+from .stepmap import PENDULUMS
 from .terrain import PAD, Terrain
 from .walker import ALPHA, MIDSTANCE_SPEED, Walker
 
@@ -45,6 +47,11 @@ def _add_terrain_and_walker(p: argparse.ArgumentParser):
     p.add_argument("--alpha", type=float, default=ALPHA, help=f"half inter-leg angle, rad (default {ALPHA})")
     p.add_argument("--midstance-speed", type=float, default=MIDSTANCE_SPEED,
                    help=f"nominal mid-stance speed, sqrt(gL) (default {MIDSTANCE_SPEED})")
+    p.add_argument("--pendulum", choices=PENDULUMS, default="linear",
+                   help="stance model: the paper's linearized pendulum or the exact one (default linear)")
+    p.add_argument("--step-length-exponent", type=float, default=0.0, metavar="BETA",
+                   help="step length ~ (mid-stance speed)^BETA step by step; 0 = fixed (default), "
+                        f"{PREFERRED_EXPONENT} = human preferred")
     p.add_argument("--pad", type=int, default=PAD, help=f"level steps before and after (default {PAD})")
     fmt = p.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true", help="print one JSON object")
@@ -68,7 +75,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _terrain_walker(args) -> tuple[Terrain, Walker]:
-    walker = Walker(alpha=args.alpha, midstance_speed=args.midstance_speed)
+    walker = Walker(alpha=args.alpha, midstance_speed=args.midstance_speed, pendulum=args.pendulum,
+                    step_length_exponent=args.step_length_exponent)
     if args.terrain is not None:
         terrain = Terrain.named(args.terrain, pad=args.pad)
     else:
@@ -89,7 +97,10 @@ def _cmd_plan(args) -> None:
     else:
         print(f"terrain {result.terrain_name}, strategy {result.strategy}"
               + (f", horizon {result.horizon}" if result.horizon else "")
-              + f"  (dimensionless: M = g = L = 1; alpha {walker.alpha}, mid-stance speed {walker.midstance_speed})")
+              + f"  (dimensionless: M = g = L = 1; alpha {walker.alpha}, mid-stance speed {walker.midstance_speed}, "
+                f"{walker.pendulum} pendulum"
+                + (f", step length ~ speed^{walker.step_length_exponent}" if not walker.fixed_step_length
+                   else "") + ")")
         print(result.steps.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
         print(f"total work     {result.total_work:.5f} MgL  (nominal {result.nominal_work:.5f}, "
               f"{result.work_change_percent:+.2f}%)")

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import nlp, stepmap
+from . import nlp
 from .errors import PlanError
 from .terrain import Terrain
 from .walker import Walker
@@ -65,7 +65,7 @@ def receding_horizon(terrain: Terrain, walker: Walker, horizon, warm_start: bool
                         x0=x0)
         execute = h if k + h == n else 1  # the horizon covers the rest of the walk: run the plan out
         for j in range(execute):
-            s = stepmap.step(v, sol.impulses[j], deltas[k + j], walker.alpha)
+            s = walker.take_step(v, sol.impulses[j], deltas[k + j])
             if not np.isfinite(s.next_midstance_speed):
                 raise PlanError(f"the {m}-step horizon plan falls back at step i={k + j - terrain.pad}",
                                 status="fell back", hint="use a longer horizon")

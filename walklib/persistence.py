@@ -13,7 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import stepmap
 from .walker import Walker
 
 
@@ -64,7 +63,7 @@ def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: f
     V, P = walker.midstance_speed, walker.pushoff_impulse
     v, dv = [V + perturbation], [perturbation]
     for _ in range(n_steps):
-        v.append(float(stepmap.step(v[-1], P, 0.0, walker.alpha).next_midstance_speed))
+        v.append(float(walker.take_step(v[-1], P).next_midstance_speed))
         dv.append(v[-1] - V)
     dv = np.asarray(dv)
     frac = dv / perturbation
@@ -80,5 +79,5 @@ def _carry_fraction(walker: Walker) -> float:
     """d(next mid-stance speed)/d(mid-stance speed) at the nominal gait, by CasADi's exact derivative."""
     import casadi as ca
     v = ca.SX.sym("v")
-    nxt = stepmap.step(v, walker.pushoff_impulse, 0.0, walker.alpha).next_midstance_speed
+    nxt = walker.take_step(v, walker.pushoff_impulse).next_midstance_speed
     return float(ca.Function("dv", [v], [ca.jacobian(nxt, v)])(walker.midstance_speed))

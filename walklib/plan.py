@@ -85,11 +85,23 @@ class Plan:
         return len(self.steps) * self.walker.step_time
 
     def to_dict(self) -> dict:
-        """JSON-ready summary: the ``walklib plan --json`` object."""
+        """JSON-ready summary: the ``walklib plan --json`` object.
+
+        ``walker`` holds the walker's parameters and model options, ``nominal`` its
+        nominal gait (:meth:`Walker.nominal`, under its own pendulum).
+
+        Examples
+        --------
+        >>> d = plan("U", Walker(pendulum="nonlinear")).to_dict()
+        >>> d["walker"]["pendulum"], round(d["nominal"]["step_time"], 4)
+        ('nonlinear', 1.6658)
+        """
+        w = self.walker
         return {
             "terrain": self.terrain_name, "strategy": self.strategy, "horizon": self.horizon,
-            "nominal": {"pushoff_work": self.walker.pushoff_work, "step_time": self.walker.step_time,
-                        "stride_speed": self.walker.stride_speed},
+            "walker": {"alpha": w.alpha, "midstance_speed": w.midstance_speed, "pendulum": w.pendulum,
+                       "step_length_exponent": w.step_length_exponent},
+            "nominal": w.nominal(),
             "total_work": self.total_work, "nominal_work": self.nominal_work,
             "work_change_percent": self.work_change_percent, "total_time": self.total_time,
             "nominal_time": self.nominal_time,

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import nlp, stepmap
+from . import nlp
 from .errors import PlanError
 from .terrain import Terrain
 from .walker import Walker
@@ -39,7 +39,7 @@ def reactive(terrain: Terrain, walker: Walker, horizon=None) -> np.ndarray:
     _need_steps(rest, 2, "reactive", "steps after the first uneven footfall")
     v, elapsed = walker.midstance_speed, 0.0
     for k in range(first):
-        s = stepmap.step(v, walker.pushoff_impulse, deltas[k], walker.alpha)
+        s = walker.take_step(v, walker.pushoff_impulse, deltas[k])
         v, elapsed = s.next_midstance_speed, elapsed + s.step_time
     if not np.isfinite(v):
         raise PlanError("with nominal push-offs the walker falls back before it can react",

@@ -5,7 +5,12 @@ import math
 import numbers
 from dataclasses import dataclass
 
-from . import stepmap
+import casadi as ca
+import numpy as np
+
+from . import pendulum as _pendulum
+from . import steplength, stepmap
+from .errors import PlanError
 from .units import GRAVITY
 
 # Paper, Methods ("Nominal model parameters"): half inter-leg angle and mid-stance speed.
@@ -15,7 +20,7 @@ MIDSTANCE_SPEED = 0.44
 
 @dataclass(frozen=True)
 class Walker:
-    """An inverted-pendulum walker with fixed step length (dimensionless, M = g = L = 1).
+    """An inverted-pendulum walker (dimensionless, M = g = L = 1).
 
     Parameters
     ----------
@@ -23,9 +28,20 @@ class Walker:
         Half the inter-leg angle at the step-to-step transition (rad). Paper: 0.41.
     midstance_speed : float
         Nominal forward speed at mid-stance (sqrt(gL)). Paper: 0.44.
+    pendulum : {"linear", "nonlinear"}
+        Stance dynamics: the paper's linearized pendulum theta'' = theta (default), or
+        the exact inverted pendulum theta'' = sin(theta). Push-off and collision (eq 1),
+        the landing angle (eq 2) and the push-off work P**2/2 are the same for both.
+    step_length_exponent : float
+        beta in ``S_k = S (v_k / V) ** beta``, the step length of step k against the
+        mid-stance speed ``v_k`` at its start (:mod:`walklib.steplength`). 0 (default):
+        the paper's fixed step length; 0.42 (:data:`walklib.steplength.PREFERRED_EXPONENT`):
+        the human preferred relationship. Between 0 and 1.
 
-    The nominal gait is derived from these two numbers: push-off impulse and
-    work, step time, pre- and post-collision speed, step length and stride speed.
+    The nominal gait is derived from ``alpha`` and ``midstance_speed`` with the chosen
+    pendulum: push-off impulse and work, step time, pre- and post-collision speed, step
+    length and stride speed. It is the fixed point of the step map on level ground,
+    where every step has the nominal length whatever ``step_length_exponent`` is.
     Make variants with :func:`dataclasses.replace`.
 
     Examples
@@ -38,10 +54,18 @@ class Walker:
     >>> from dataclasses import replace
     >>> replace(w, midstance_speed=0.3).step_time > w.step_time
     True
+
+    The exact pendulum falls more slowly, so its nominal steps take longer:
+
+    >>> exact = Walker(pendulum="nonlinear")
+    >>> round(exact.step_time, 4), round(exact.pushoff_work, 4)
+    (1.6658, 0.0339)
     """
 
     alpha: float = ALPHA
     midstance_speed: float = MIDSTANCE_SPEED
+    pendulum: str = "linear"
+    step_length_exponent: float = 0.0
 
     def __post_init__(self):
         for name in ("alpha", "midstance_speed"):
@@ -50,15 +74,26 @@ class Walker:
                 raise ValueError(f"Walker {name} must be a positive finite number, got {value!r}.")
         if self.alpha >= math.pi / 4:
             raise ValueError(f"Walker alpha must be below pi/4 (legs at most 90 degrees apart), got {self.alpha!r}.")
+        if not isinstance(self.pendulum, str) or self.pendulum not in stepmap.PENDULUMS:
+            raise ValueError(f"Walker pendulum must be 'linear' (the paper's) or 'nonlinear' (exact), "
+                             f"got {self.pendulum!r}.")
+        beta = self.step_length_exponent
+        if (isinstance(beta, bool) or not isinstance(beta, numbers.Real) or not math.isfinite(beta)
+                or not 0 <= beta <= 1):
+            raise ValueError(f"Walker step_length_exponent must be a number from 0 (fixed step length) to 1 "
+                             f"(human preferred: {steplength.PREFERRED_EXPONENT}), got {beta!r}.")
 
     @classmethod
     def from_si(cls, speed: float, leg_length: float = 1.0, step_length: float | None = None,
-                gravity: float = GRAVITY) -> "Walker":
+                gravity: float = GRAVITY, pendulum: str = "linear",
+                step_length_exponent: float = 0.0) -> "Walker":
         """Build a walker from a walking speed (m/s), leg length (m) and step length (m).
 
         The step length fixes ``alpha = asin(S / 2L)``; the mid-stance speed is then
-        the one whose nominal stride speed ``2 sin(alpha) / T`` equals ``speed``.
-        With no step length, the paper's nominal ``alpha`` is kept.
+        the one whose nominal stride speed ``2 sin(alpha) / T`` equals ``speed``, under
+        the chosen pendulum's step time (closed form for the linear pendulum, a root
+        of the elliptic step time for the exact one). With no step length, the paper's
+        nominal ``alpha`` is kept. ``pendulum`` and ``step_length_exponent`` are passed on.
 
         Examples
         --------
@@ -67,6 +102,12 @@ class Walker:
         >>> w = Walker.from_si(1.5, 1.0, 0.7975)
         >>> round(w.step_time, 4), round(w.pushoff_work, 5)
         (1.6652, 0.0342)
+
+        The same gait walked by the exact pendulum needs a faster mid-stance:
+
+        >>> exact = Walker.from_si(1.5, 1.0, 0.7975, pendulum="nonlinear")
+        >>> bool(abs(exact.stride_speed - w.stride_speed) < 1e-12), bool(exact.midstance_speed > w.midstance_speed)
+        (True, True)
         """
         for name, value in (("speed", speed), ("leg_length", leg_length), ("gravity", gravity)):
             if not math.isfinite(value) or value <= 0:
@@ -81,13 +122,19 @@ class Walker:
             alpha = math.asin(step_length / (2 * leg_length))
         stride_speed = speed / math.sqrt(gravity * leg_length)
         step_time = 2 * math.sin(alpha) / stride_speed
-        return cls(alpha=alpha, midstance_speed=alpha / math.sinh(step_time / 2))
+        linear_speed = alpha / math.sinh(step_time / 2)
+        if stepmap.check_pendulum(pendulum) == "linear":
+            v = linear_speed
+        else:
+            v = _exact_midstance_speed(alpha, step_time / 2, linear_speed)
+        return cls(alpha=alpha, midstance_speed=v, pendulum=pendulum,
+                   step_length_exponent=step_length_exponent)
 
     # --- the nominal gait -------------------------------------------------
     @property
     def pre_transition_speed(self) -> float:
         """Nominal speed just before the transition (paper: 0.601 sqrt(gL))."""
-        return float(stepmap.pre_transition_speed(self.midstance_speed, 0.0, self.alpha))
+        return float(stepmap.pre_transition_speed(self.midstance_speed, 0.0, self.alpha, self.pendulum))
 
     @property
     def post_transition_speed(self) -> float:
@@ -107,8 +154,8 @@ class Walker:
     @property
     def step_time(self) -> float:
         """Nominal step time, mid-stance to mid-stance (paper: 1.665 sqrt(L/g))."""
-        return float(stepmap.fall_time(self.midstance_speed, 0.0, self.alpha)
-                     + stepmap.rise_time(self.midstance_speed, 0.0, self.alpha))
+        return float(stepmap.fall_time(self.midstance_speed, 0.0, self.alpha, self.pendulum)
+                     + stepmap.rise_time(self.midstance_speed, 0.0, self.alpha, self.pendulum))
 
     @property
     def step_length(self) -> float:
@@ -119,6 +166,92 @@ class Walker:
     def stride_speed(self) -> float:
         """Nominal average speed, step length over step time (paper: 0.4789 sqrt(gL))."""
         return self.step_length / self.step_time
+
+    # --- the model options, step by step ---------------------------------
+    @property
+    def fixed_step_length(self) -> bool:
+        """Whether every step has the nominal length (``step_length_exponent == 0``)."""
+        return self.step_length_exponent == 0
+
+    @property
+    def model(self) -> tuple:
+        """``(pendulum, fixed_step_length)``: what decides the form of the equations.
+
+        Walkers with the same model share one built optimization problem; their
+        numbers (``alpha``, speeds, exponent) are parameters of it.
+        """
+        return (self.pendulum, self.fixed_step_length)
+
+    def step_alpha(self, v):
+        """Half inter-leg angle of a step starting at mid-stance speed ``v`` (rad).
+
+        ``alpha`` for a fixed step length, else :func:`walklib.steplength.step_alpha`.
+        Works on floats, arrays and CasADi symbols.
+
+        Examples
+        --------
+        >>> Walker().step_alpha(0.3)
+        0.41
+        >>> w = Walker(step_length_exponent=0.42)
+        >>> bool(abs(w.step_alpha(w.midstance_speed) - w.alpha) < 1e-15), bool(w.step_alpha(0.5) > w.alpha)
+        (True, True)
+        """
+        if self.fixed_step_length:
+            return self.alpha
+        return steplength.step_alpha(v, self.alpha, self.midstance_speed, self.step_length_exponent)
+
+    def step_geometry(self, v, delta):
+        """``(alpha_k, delta_k)`` of a step from mid-stance speed ``v`` onto a footfall.
+
+        ``delta`` is the footfall's landing angle at the walker's nominal step length,
+        as :meth:`walklib.Terrain.deltas` gives it. With a fixed step length that is
+        the step's landing angle; with a speed-dependent one, the step's own angle is
+        eq 2 with its own length, ``asin(db / (2 sin alpha_k))``, for the height change
+        ``db = S sin(delta)``.
+
+        Examples
+        --------
+        >>> Walker().step_geometry(0.44, 0.0942)
+        (0.41, 0.0942)
+        >>> a, d = Walker(step_length_exponent=0.42).step_geometry(0.3, 0.0942)
+        >>> bool(a < 0.41 and d > 0.0942)             # slower: shorter step, steeper landing
+        True
+        """
+        if self.fixed_step_length:
+            return self.alpha, delta
+        alpha = self.step_alpha(v)
+        return alpha, steplength.landing_angle(self.step_length * np.sin(delta), alpha)
+
+    def take_step(self, v, impulse, delta=0.0) -> stepmap.Step:
+        """One step of this walker's map from mid-stance speed ``v`` onto a footfall.
+
+        :func:`walklib.stepmap.step` with this walker's pendulum and the step's own
+        ``alpha_k`` and ``delta_k`` (:meth:`step_geometry`; ``delta`` is the landing
+        angle at the nominal step length). Floats, arrays and CasADi symbols.
+
+        Raises
+        ------
+        PlanError
+            With a speed-dependent step length, if the step is too short for the
+            footfall's height change (its landing angle would reach ``alpha_k``).
+
+        Examples
+        --------
+        >>> w = Walker(pendulum="nonlinear", step_length_exponent=0.42)
+        >>> s = w.take_step(w.midstance_speed, w.pushoff_impulse)
+        >>> bool(abs(s.next_midstance_speed - w.midstance_speed) < 1e-12)
+        True
+        """
+        alpha, d = self.step_geometry(v, delta)
+        numeric = not any(isinstance(x, (ca.SX, ca.MX, ca.DM)) for x in (v, impulse, delta))
+        if not self.fixed_step_length and numeric and not np.all(np.abs(d) < alpha):
+            raise PlanError(
+                f"at mid-stance speed {float(np.min(v)):.3f} the step is "
+                f"{2 * float(np.min(np.sin(alpha))):.3f} L long, too short for its height change "
+                f"of {float(np.max(np.abs(self.step_length * np.sin(delta)))):.3f} L "
+                "(its landing angle would reach alpha)", status="step too short",
+                hint="walk faster before the step, or lower the step")
+        return stepmap.step(v, impulse, d, alpha, self.pendulum)
 
     def nominal(self) -> dict:
         """The nominal gait as a dict (dimensionless units).
@@ -131,3 +264,15 @@ class Walker:
         return {name: getattr(self, name) for name in (
             "midstance_speed", "post_transition_speed", "pre_transition_speed", "pushoff_impulse",
             "pushoff_work", "step_length", "step_time", "stride_speed")}
+
+
+def _exact_midstance_speed(alpha: float, half_step_time: float, linear_speed: float) -> float:
+    """Mid-stance speed whose exact-pendulum half step (vertical to ``alpha``) takes ``half_step_time``.
+
+    The exact time is longer than the linear one, ``asinh(alpha / v)``, and shorter than
+    ``asinh(alpha / v) / cos(alpha / 2)``, which brackets the root.
+    """
+    from scipy.optimize import brentq
+    upper = alpha / math.sinh(math.cos(alpha / 2) * half_step_time)
+    return brentq(lambda v: float(_pendulum.stance_time(v, alpha)) - half_step_time,
+                  linear_speed, upper, xtol=1e-15, rtol=4 * np.finfo(float).eps)
