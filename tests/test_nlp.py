@@ -3,7 +3,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from walklib import Walker, nlp
+from walklib import Walker, nlp, steplength
 
 W = Walker()
 
@@ -30,5 +30,31 @@ def test_every_point_inside_the_bounds_evaluates_finite(window):
         lower = np.concatenate([np.zeros(n), W.alpha + delta + nlp.RISE_MARGIN, np.full(n, nlp.MIN_MIDSTANCE_SPEED)])
         point = lower + rng.exponential(0.3, 3 * n) * rng.integers(0, 2, 3 * n)  # often right on a bound
         params = np.concatenate([delta, [rng.uniform(0.05, 1.0), 0.44, rng.uniform(0, 50), W.alpha, W.step_time]])
+        for value in f(point, params):
+            assert np.all(np.isfinite(np.asarray(value.full() if hasattr(value, "full") else value)))
+
+
+@pytest.mark.parametrize("model", [("nonlinear", True), ("linear", False), ("nonlinear", False)])
+def test_other_models_evaluate_finite_everywhere_inside_the_bounds(model):
+    """The exact pendulum and the speed-dependent step length keep the same promise: every point
+    the solver may visit (inside lbx/ubx, any feasible terrain) gives finite f, g and derivatives."""
+    pendulum, fixed = model
+    w = Walker(pendulum=pendulum, step_length_exponent=0.0 if fixed else 0.42)
+    n = 5
+    window = nlp.Window(n)
+    solver = nlp.build(window, model=model)
+    x, p = ca.MX.sym("x", n * 3), ca.MX.sym("p", solver.size1_in("p"))
+    out = solver.oracle()(x=x, p=p)
+    f = ca.Function("fg", [x, p], [out["f"], out["g"], ca.jacobian(out["g"], x), ca.gradient(out["f"], x)])
+    rng = np.random.default_rng(2)
+    for _ in range(200):
+        delta = rng.uniform(-0.99, 0.99, n) * W.alpha
+        lbx, ubx, _, _ = nlp.bounds(window, delta, w)
+        point = lbx + rng.exponential(0.3, 3 * n) * rng.integers(0, 2, 3 * n)   # often right on a bound
+        point = np.minimum(point, ubx)
+        # a start speed for which the first step exists (nlp.solve refuses any other)
+        low = steplength.speed_range(w.step_length * np.sin(delta[0]), w.alpha, w.midstance_speed,
+                                     w.step_length_exponent)[0]
+        params = nlp.parameters(window, delta, w, rng.uniform(max(low, 0.05), 1.0), 0.44, rng.uniform(0, 50))
         for value in f(point, params):
             assert np.all(np.isfinite(np.asarray(value.full() if hasattr(value, "full") else value)))

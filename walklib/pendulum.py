@@ -24,11 +24,12 @@ floats, NumPy arrays and CasADi symbols, and CasADi differentiates it exactly.
 
 Accuracy (``tests/test_pendulum.py``, against ``scipy.integrate.quad`` of the integral
 above): over mid-stance speeds from :data:`walklib.nlp.MIN_MIDSTANCE_SPEED` (1e-3) to 10
-and angles up to pi/4, the largest relative error is 2e-4 with 3 duplication steps,
-9e-8 with 4, 2e-11 with 5 and 6e-15 with 6, at rounding level from then on. walklib
-uses :data:`DUPLICATIONS` = 6. (A 16-node Gauss-Legendre rule after the substitution
-sin(theta/2) = (v/2) sinh(u), which makes the integrand smooth, reaches only 7e-12 and
-costs 16 ``sinh`` and square roots; 24 nodes reach rounding level.)
+and every leg angle a step can have (up to pi/2), the largest relative error is 6e-4
+with 3 duplication steps, 3e-7 with 4, 7e-11 with 5 and 2e-14 with 6, at rounding level
+from then on. walklib uses :data:`DUPLICATIONS` = 6, the fewest below 1e-12. (For
+comparison, a Gauss-Legendre rule after the substitution sin(theta/2) = (v/2) sinh(u),
+which makes the integrand smooth, needs 32 nodes, each a ``sinh`` and a square root,
+for 1e-13 on the same domain: 16 nodes give 8e-8 and 24 give 8e-11.)
 
 Examples
 --------

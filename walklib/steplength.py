@@ -82,6 +82,8 @@ def step_alpha(v, alpha, nominal_speed, exponent):
 def landing_angle(height_change, alpha):
     """Landing angle of eq 2 for a step of half inter-leg angle ``alpha``: ``asin(db / (2 sin alpha))``.
 
+    NaN (no warning) where the step is shorter than the height change.
+
     Examples
     --------
     >>> round(float(landing_angle(0.075, 0.41)), 4)           # the paper's 7.5 cm up-step
@@ -89,7 +91,8 @@ def landing_angle(height_change, alpha):
     """
     if _is_symbolic(height_change, alpha):
         return _ca.asin(height_change / (2 * _ca.sin(alpha)))
-    return np.arcsin(height_change / (2 * np.sin(alpha)))
+    with np.errstate(invalid="ignore"):
+        return np.arcsin(height_change / (2 * np.sin(alpha)))
 
 
 def speed_range(height_change, alpha, nominal_speed, exponent, margin: float = 1e-6):

@@ -34,6 +34,7 @@ LABELS = {
     "midstance_speed": r"mid-stance speed $v_i$ ($\sqrt{gL}$)",
     "stride_speed": r"stride speed ($\sqrt{gL}$)",
     "time_gain": r"time gain ($\sqrt{L/g}$)",
+    "step_length": "step length $S_i$ ($L$)",
 }
 #: Horizon colours, light (short) to dark (long): the upper 70 % of matplotlib's Blues.
 HORIZON_CMAP = ListedColormap(plt.cm.Blues(np.linspace(0.3, 1.0, 256)), name="horizons")
@@ -134,7 +135,7 @@ def plot_step_map(walker=None, impulses=None, deltas=(0.0,), ax=None, speeds=Non
     ax = axes_or_new(ax)
     for impulse in impulses:
         for delta in deltas:
-            nxt = stepmap.step(speeds, impulse, delta, walker.alpha).next_midstance_speed
+            nxt = stepmap.step(speeds, impulse, delta, walker.alpha, walker.pendulum).next_midstance_speed
             ax.plot(speeds, nxt, label=f"$P$ = {impulse:.3f}, $\\delta$ = {delta:+.3f}")
     ax.plot(speeds, speeds, color="0.6", linestyle=":", label="$v_{i+1} = v_i$")
     ax.set(xlabel=r"mid-stance speed $v_i$ ($\sqrt{gL}$)", ylabel=r"next mid-stance speed $v_{i+1}$ ($\sqrt{gL}$)")
