@@ -12,3 +12,7 @@ parts:
     chapters:
       - file: book/human_data
       - file: book/model_vs_human
+  - caption: Beyond the paper
+    numbered: true
+    chapters:
+      - file: book/beyond_the_paper

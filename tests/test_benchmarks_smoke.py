@@ -38,3 +38,18 @@ def test_slsqp_baseline_reports_a_falling_start_as_failure(bench_plan):
     result = bench_plan.slsqp_min_work("P")
     assert not result.success
     assert not np.isfinite(result.violation)
+
+
+def test_bench_models_runs_every_model_on_the_same_problem():
+    spec = importlib.util.spec_from_file_location("bench_models", BENCH_PLAN.parent / "bench_models.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    row = module.bench("U", repeats=1)
+    assert set(row["models"]) == {"linear", "exact", "linear, S(v)", "exact, S(v)"}
+    for name, walker in module.MODELS.items():
+        r = row["models"][name]
+        assert r["work"] == walklib.plan("U", walker).total_work
+        assert len(r["solve"]) == len(r["plan_cpu"]) == 1 and r["build"] > 0
+    assert row["models"]["linear"]["work"] == pytest.approx(walklib.plan("U").total_work, rel=1e-15)
+    assert module.markdown([row], module.machine_info(), 1).count("\n| U | 13 |") == 4

@@ -32,7 +32,7 @@ def pairs():
 
 
 def test_plan_pairs_draw_both_plans_of_every_terrain(pairs):
-    axes = plot_plan_pairs(pairs, labels=("linear", "exact"))
+    axes = plot_plan_pairs(pairs, labels=("linear", "exact"), ncols=2)   # a 2 x 2 grid
     assert len(axes) == 3
     for ax, (name, (a, b)) in zip(axes, pairs.items()):
         first, second = _data_lines(ax)
@@ -45,8 +45,21 @@ def test_plan_pairs_draw_both_plans_of_every_terrain(pairs):
         assert len([ln for ln in ax.lines if ln.get_gid() == "first-uneven"]) == 1
         assert all(float(t).is_integer() for t in ax.get_xticks())          # integer step ticks
     assert axes[0].get_ylabel() == LABELS["stride_speed"]
-    # the unused fourth panel of the 4-column grid is hidden
-    assert [ax.axison for ax in axes[0].figure.axes] == [True, True, True, False]
+    # the unused fourth panel of the grid is hidden, and holds the legend
+    fig_axes = axes[0].figure.axes
+    assert [ax.axison for ax in fig_axes] == [True, True, True, False]
+    legend = fig_axes[3].get_legend()
+    assert [t.get_text() for t in legend.get_texts()] == ["linear", "exact"]
+    assert [h.get_linestyle() for h in legend.legend_handles] == ["-", "--"]
+
+
+def test_plan_pairs_legend_on_given_axes_or_above_a_full_grid(pairs):
+    fig, given = plt.subplots(1, 2)
+    plot_plan_pairs({"U": pairs["U"], "D": pairs["D"]}, labels=("a", "b"), axes=given)
+    assert [t.get_text() for t in given[0].get_legend().get_texts()] == ["a", "b"]
+    axes = plot_plan_pairs({"U": pairs["U"], "D": pairs["D"]}, ncols=2)      # no spare panel
+    assert len(axes[0].figure.axes) == 2
+    assert [t.get_text() for t in axes[0].figure.legends[0].get_texts()] == ["linear", "exact"]
 
 
 def test_plan_pairs_other_column(pairs):
@@ -65,6 +78,10 @@ def test_paired_bars_heights_order_and_labels():
     assert [t.get_text() for t in ax.get_xticklabels()] == ["U", "D", "P"]
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["fixed", "varying"]
     assert ax.get_ylabel() == "work change (%)"
+    # a pandas Series (as the chapter passes) is read by its index, not its values
+    ax = plot_paired_bars(pd.Series(first), pd.Series(second))
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["U", "D", "P"]
+    assert [p.get_height() for p in ax.patches] == pytest.approx(heights)
 
 
 def test_work_difference_lines_and_threshold():

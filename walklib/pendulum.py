@@ -42,6 +42,8 @@ The exact pendulum falls more slowly than the linear one (sin theta < theta):
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 try:
@@ -57,8 +59,26 @@ def _is_symbolic(*args) -> bool:
     return _ca is not None and any(isinstance(a, (_ca.SX, _ca.MX, _ca.DM)) for a in args)
 
 
+def _floats(*args) -> bool:
+    return all(isinstance(a, float) for a in args)  # Python floats and NumPy float64 scalars
+
+
 def _sqrt(x, *like):
+    if _floats(x, *like):
+        return math.sqrt(x)  # the step-by-step simulation: scalars, 10x faster than np.sqrt
     return _ca.sqrt(x) if _is_symbolic(x, *like) else np.sqrt(x)
+
+
+def _sin(x):
+    if isinstance(x, float):
+        return math.sin(x)
+    return _ca.sin(x) if _is_symbolic(x) else np.sin(x)
+
+
+def _cos(x):
+    if isinstance(x, float):
+        return math.cos(x)
+    return _ca.cos(x) if _is_symbolic(x) else np.cos(x)
 
 
 def carlson_rf(x, y, z, duplications: int = DUPLICATIONS):
@@ -98,7 +118,7 @@ def energy_angle_term(angle):
     >>> round(float(energy_angle_term(0.41)), 6), round(0.41**2, 6)
     (0.165758, 0.1681)
     """
-    s = _ca.sin(angle / 2) if _is_symbolic(angle) else np.sin(np.asarray(angle) / 2)
+    s = _sin(angle / 2) if isinstance(angle, float) or _is_symbolic(angle) else np.sin(np.asarray(angle) / 2)
     return 4 * s * s
 
 
@@ -125,10 +145,8 @@ def stance_time(v, angle):
     >>> bool(abs(stance_time(0.3, 0.5) - ref) < 1e-12)
     True
     """
-    symbolic = _is_symbolic(v, angle)
     half = angle / 2
-    s = _ca.sin(half) if symbolic else np.sin(half)
-    c = _ca.cos(half) if symbolic else np.cos(half)
+    s, c = _sin(half), _cos(half)
     v2 = v * v
     return 2 * s * carlson_rf(v2 * c * c, v2 + 4 * s * s, v2)
 

@@ -43,19 +43,23 @@ def plot_plan_pairs(pairs, labels=("linear", "exact"), column="stride_speed", ax
     -------
     numpy.ndarray of Axes
         One per terrain (flattened), each with two lines in :data:`TERRAIN_COLORS`
-        (solid: first plan, dashed: second) and a dashed gray line at i = 0.
+        (solid: first plan, dashed: second) and a dashed gray line at i = 0. The legend
+        (in gray: the colour is the terrain's) goes into the first unused panel of a new
+        grid, above the panels if none is unused, or on the first panel of given axes.
 
     Examples
     --------
     >>> from walklib import plan, Walker
     >>> axes = plot_plan_pairs({"U": (plan("U"), plan("U", Walker(pendulum="nonlinear")))})
-    >>> [t.get_text() for t in axes[0].get_legend().get_texts()]
+    >>> [t.get_text() for t in axes[0].figure.legends[0].get_texts()]
     ['linear', 'exact']
     """
     names = list(pairs)
-    if axes is None:
+    new = axes is None
+    if new:
+        ncols = min(ncols, len(names))
         nrows = int(np.ceil(len(names) / ncols))
-        fig, axes = plt.subplots(nrows, ncols, figsize=(2.0 * ncols, 2.0 * nrows + 0.4), sharey=True,
+        fig, axes = plt.subplots(nrows, ncols, figsize=(max(2.0 * ncols, 5.0), 2.0 * nrows + 0.4), sharey=True,
                                  squeeze=False, constrained_layout=True)
         for ax in axes.flat[len(names):]:
             ax.axis("off")
@@ -65,11 +69,18 @@ def plot_plan_pairs(pairs, labels=("linear", "exact"), column="stride_speed", ax
         for p, label, style in zip(pairs[name], labels, PAIR_STYLES):
             ax.plot(p.steps.i, p.steps[column], color=color, label=label, **style)
         mark_first_uneven(ax)
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
         ax.set_title(name)
         ax.set_xlabel("step $i$")
     axes[0].set_ylabel(LABELS.get(column, column))
-    axes[0].legend(fontsize="small")
+    handles = [plt.Line2D([], [], color="0.3", label=label, **style)
+               for label, style in zip(labels, PAIR_STYLES)]
+    if not new:
+        axes[0].legend(handles=handles, fontsize="small")
+    elif len(axes) > len(names):      # a spare (hidden) panel of the grid
+        axes[len(names)].legend(handles=handles, loc="center", fontsize="small")
+    else:
+        axes[0].figure.legend(handles=handles, loc="outside upper center", ncols=2, fontsize="small")
     return axes[:len(names)]
 
 
@@ -78,8 +89,8 @@ def plot_paired_bars(first, second, labels=("linear", "exact"), ylabel="", ax=No
 
     Parameters
     ----------
-    first, second : mapping of str -> float
-        Values per terrain, in the order to draw (``second`` may miss none of ``first``'s keys).
+    first, second : mapping of str -> float (dict or pandas.Series)
+        Values per terrain, in the order of ``first`` (``second`` needs all of its keys).
     labels : (str, str)
         Legend labels.
 
@@ -96,6 +107,7 @@ def plot_paired_bars(first, second, labels=("linear", "exact"), ylabel="", ax=No
     """
     ax = axes_or_new(ax, figsize=(6, 3.2))
     colors = TERRAIN_COLORS if colors is None else colors
+    first, second = dict(first), dict(second)   # a Series iterates over values, a dict over keys
     names = list(first)
     x = np.arange(len(names))
     face = [colors.get(n, "0.6") for n in names]
@@ -105,7 +117,7 @@ def plot_paired_bars(first, second, labels=("linear", "exact"), ylabel="", ax=No
     ax.axhline(0, color="k", linewidth=0.6)
     ax.set_xticks(x, names)
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", loc="lower center", bbox_to_anchor=(0.5, 1.0), ncols=2, frameon=False)
     return ax
 
 
@@ -169,7 +181,7 @@ def plot_small_angle_error(alpha, deltas=(), ax=None, angle_max=np.pi / 4):
         for angle, name in ((alpha - delta, r"$\alpha - \delta$"), (alpha + delta, r"$\alpha + \delta$")):
             ax.axvline(angle, color="tab:blue", linestyle="--", linewidth=0.8)
             ax.annotate(name, (angle, 100 * small_angle_error(angle)),
-                        textcoords="offset points", xytext=(3, 4), fontsize="small")
+                        textcoords="offset points", xytext=(4, -12), fontsize="small")
     ax.set(xlabel=r"leg angle $\theta$ (rad)", ylabel="linear overstatement (%)")
     ax.legend(fontsize="small", loc="upper left")
     return ax
