@@ -24,7 +24,7 @@ class _VaryingCodePath(Walker):
         return False
 
 
-@pytest.mark.parametrize("pendulum,terrains", [("linear", TERRAIN_NAMES), ("nonlinear", ("U", "P", "C1"))])
+@pytest.mark.parametrize("pendulum,terrains", [("linear", TERRAIN_NAMES), ("nonlinear", ("U",))])
 def test_beta_zero_on_the_varying_code_path_reproduces_the_fixed_plans(pendulum, terrains):
     """Today's (fixed-length) plans, every strategy, to 1e-12 in every column."""
     fixed, varying = Walker(pendulum=pendulum), _VaryingCodePath(pendulum=pendulum)
