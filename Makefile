@@ -15,6 +15,8 @@ ifneq ($(WALKLIB_DATA_DIR),)
 export WALKLIB_DATA_DIR := $(abspath $(WALKLIB_DATA_DIR))
 endif
 export MPLBACKEND ?= Agg
+# Where the book is built (_build/ under it); the built-HTML test builds into a temporary folder.
+BOOK_OUT ?= .
 
 .PHONY: book test bench clean
 
@@ -26,7 +28,7 @@ $(STAMP): requirements.txt pyproject.toml
 	touch $(STAMP)
 
 book: $(STAMP)
-	$(BIN)/jupyter-book build . --warningiserror --nitpick --keep-going
+	$(BIN)/jupyter-book build . --path-output $(BOOK_OUT) --warningiserror --nitpick --keep-going
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadfile

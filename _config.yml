@@ -1,10 +1,10 @@
 # Jupyter Book 1.x configuration (Sphinx-based).
 title: Walking on Uneven Terrain
-author: The Walking on Uneven Terrain authors
-copyright: "2026"
-logo: ""
+author: The Walking on Uneven Terrain project, after O. Darici and A. D. Kuo (PNAS 2023)
+copyright: "2026, The Walking on Uneven Terrain project (code MIT; data CC BY 4.0, O. Darici and A. D. Kuo)"
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, .pytest_cache, .hypothesis, "**.ipynb_checkpoints", README.md, benchmarks, tests, walklib, .ci]
+exclude_patterns: [_build, .venv, .pytest_cache, .hypothesis, "**.ipynb_checkpoints", README.md,
+                   benchmarks, tests, walklib, .ci, assignments, "book/_ext"]
 
 execute:
   # Every notebook runs at every build; an error in any cell fails the build.
@@ -16,19 +16,27 @@ execute:
 parse:
   myst_enable_extensions: [dollarmath, amsmath, colon_fence, deflist]
 
+bibtex_bibfiles:
+  - references.bib
+
+# The one setting a publisher changes: the public Git repository this book is published from,
+# e.g. https://github.com/OWNER/REPO. Left empty, the book shows no launch or repository buttons
+# (nothing links to a repository that does not exist); set, Binder and Colab launch buttons and
+# the repository and issue buttons appear on every chapter (book/_ext/offline_assets.py).
+repository:
+  url: ""
+  path_to_book: .
+  branch: main
+
 sphinx:
   extra_extensions:
     - sphinx_exercise
+  local_extensions:
+    offline_assets: book/_ext
   config:
     suppress_warnings: ["mystnb.unknown_mime_type"]
     nb_execution_show_tb: true
     nb_execution_raise_on_error: true
-    html_show_copyright: false
-
-repository:
-  url: https://github.com/walking-on-uneven-terrain/book
-  path_to_book: .
-  branch: main
-
-html:
-  use_repository_button: false
+    html_show_copyright: true
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain

@@ -12,3 +12,6 @@ parts:
     chapters:
       - file: book/human_data
       - file: book/model_vs_human
+  - caption: Back matter
+    chapters:
+      - file: book/references

@@ -1,0 +1,125 @@
+"""Sphinx extension of the book: JavaScript served from the built site, and buttons from one setting.
+
+1. **Offline JavaScript.** MathJax (and any other package listed in :data:`ASSETS`) is fetched
+   from the npm registry with ``npm pack`` at build time, unpacked into ``_build/.assets/`` (never
+   committed) and copied into the built site under ``vendor/`` (not ``_static/``: Jupyter Book
+   adds every ``.js`` file under ``_static`` as a script tag). ``mathjax_path`` then points at
+   the local copy, so equations are typeset without a network. Where ``npm`` is absent or the
+   registry cannot be reached, the build says so in one line and keeps the CDN.
+2. **Launch buttons from one setting.** ``repository.url`` in ``_config.yml`` is the one value a
+   publisher changes. Empty (a local build), the book shows no launch or repository buttons and no
+   link pretends to be real; set, the Binder and Colab launch buttons and the repository and
+   issue buttons appear.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import tarfile
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from sphinx.util import logging
+
+logger = logging.getLogger(__name__)
+
+#: Folder of the built site that holds the copied packages (``<outdir>/vendor/<name>/...``).
+VENDOR = "vendor"
+
+
+@dataclass(frozen=True)
+class Asset:
+    """One npm package copied into the site: ``spec`` for ``npm pack``, ``folder`` to copy."""
+
+    name: str
+    spec: str
+    folder: str     # inside the package tarball's ``package/`` folder
+    entry: str      # the script pages load, relative to ``folder``
+
+
+#: Pinned packages. MathJax 3 is the version Sphinx 7 loads from the CDN by default.
+ASSETS = {
+    "mathjax": Asset("mathjax", "mathjax@3.2.2", "es5", "tex-mml-chtml.js"),
+}
+
+LAUNCH_BUTTONS = {"binderhub_url": "https://mybinder.org",
+                  "colab_url": "https://colab.research.google.com",
+                  "notebook_interface": "classic"}
+
+
+def _cache_dir(app) -> Path:
+    return Path(app.confdir) / "_build" / ".assets"
+
+
+def fetch(asset: Asset, cache: Path) -> Path | None:
+    """The unpacked ``folder`` of ``asset`` in ``cache``, fetched with ``npm pack`` if missing.
+
+    Returns None, after one line in the build log, when it cannot be had.
+    """
+    target = cache / asset.spec.replace("/", "+") / asset.folder
+    if (target / asset.entry).is_file():
+        return target
+    npm = shutil.which("npm")
+    if npm is None:
+        logger.info(f"offline assets: npm not found, so {asset.name} loads from the CDN "
+                    "(install Node.js/npm to read the book offline)")
+        return None
+    cache.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=cache) as tmp:
+        try:
+            out = subprocess.run([npm, "pack", asset.spec, "--json", "--pack-destination", tmp],
+                                 capture_output=True, text=True, timeout=300, check=True)
+            tarball = Path(tmp) / json.loads(out.stdout)[0]["filename"]
+        except (subprocess.SubprocessError, OSError, ValueError, KeyError, IndexError) as e:
+            reason = getattr(e, "stderr", None) or str(e)
+            logger.info(f"offline assets: npm could not fetch {asset.spec} "
+                        f"({reason.strip().splitlines()[-1] if reason.strip() else 'no reason given'}), "
+                        f"so {asset.name} loads from the CDN")
+            return None
+        unpacked = Path(tmp) / "unpacked"
+        with tarfile.open(tarball) as tar:
+            tar.extractall(unpacked, filter="data")
+        target.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            os.replace(unpacked / "package" / asset.folder, target)  # atomic: builds may race
+        except OSError:
+            if not (target / asset.entry).is_file():
+                raise
+    return target
+
+
+def _prepare_assets(app, config) -> None:
+    app.walklib_assets = {}
+    for asset in ASSETS.values():
+        folder = fetch(asset, _cache_dir(app))
+        if folder is not None:
+            app.walklib_assets[asset.name] = folder
+    if "mathjax" in app.walklib_assets:
+        # Relative paths are joined to "_static/" by Sphinx; step out of it into vendor/.
+        config.mathjax_path = f"../{VENDOR}/mathjax/{ASSETS['mathjax'].entry}"
+
+
+def _configure_buttons(app, config) -> None:
+    options = dict(config.html_theme_options or {})
+    published = bool(options.get("repository_url"))
+    options["launch_buttons"] = dict(LAUNCH_BUTTONS) if published else {}
+    for button in ("use_repository_button", "use_issues_button"):
+        options[button] = published
+    config.html_theme_options = options
+
+
+def _copy_assets(app, exception) -> None:
+    if exception is not None or app.builder.format != "html":
+        return
+    for name, folder in getattr(app, "walklib_assets", {}).items():
+        shutil.copytree(folder, Path(app.outdir) / VENDOR / name, dirs_exist_ok=True)
+
+
+def setup(app):
+    app.connect("config-inited", _prepare_assets)
+    app.connect("config-inited", _configure_buttons)
+    app.connect("build-finished", _copy_assets)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
