@@ -16,3 +16,6 @@ parts:
     numbered: true
     chapters:
       - file: book/beyond_the_paper
+  - caption: Back matter
+    chapters:
+      - file: book/references
