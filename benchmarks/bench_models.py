@@ -66,8 +66,8 @@ def bench(name: str, repeats: int) -> dict:
     """Build, solve and plan times (s) of every model on one terrain; all the samples."""
     terrain = Terrain.named(name)
     n = len(terrain)
-    result = {m: {"build": None, "solve": [], "plan": [], "solve_cpu": [], "plan_cpu": [], "work": None}
-              for m in MODELS}
+    result = {m: {"build": None, "solve": [], "plan": [], "solve_cpu": [], "plan_cpu": [],
+                  "work": None} for m in MODELS}
     nlp.build.cache_clear()
     for model, walker in MODELS.items():
         t0 = time.perf_counter()
@@ -87,19 +87,20 @@ def bench(name: str, repeats: int) -> dict:
 
 def markdown(rows: list, info: dict, repeats: int) -> str:
     out = [machine_line(info), "",
-           f"Repeats R = {repeats}, interleaved across models; wall times in ms, min / median, and the "
-           "median CPU time (process time, the least sensitive to other processes); ratio = this "
-           "model's time over the linear model's (min wall / median wall / median CPU).", "",
-           "| terrain | N | model | build (ms) | solve (ms) | solve CPU (ms) | solve ratio | plan (ms) "
-           "| plan CPU (ms) | plan ratio | work (MgL) |",
+           f"Repeats R = {repeats}, interleaved across models; wall times in ms, min / median, "
+           "and the median CPU time (process time, the least sensitive to other processes); "
+           "ratio = this model's time over the linear model's (min wall / median wall / median "
+           "CPU).", "",
+           "| terrain | N | model | build (ms) | solve (ms) | solve CPU (ms) | solve ratio "
+           "| plan (ms) | plan CPU (ms) | plan ratio | work (MgL) |",
            "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for row in rows:
         base = row["models"]["linear"]
         for model, r in row["models"].items():
             cells = []
             for key in ("solve", "plan"):
-                stats = [min(r[key]), statistics.median(r[key]), statistics.median(r[key + "_cpu"])]
-                ref = [min(base[key]), statistics.median(base[key]), statistics.median(base[key + "_cpu"])]
+                stats, ref = ([min(x[key]), statistics.median(x[key]),
+                               statistics.median(x[key + "_cpu"])] for x in (r, base))
                 cells += [f"{stats[0] * 1e3:.3f} / {stats[1] * 1e3:.3f}", f"{stats[2] * 1e3:.3f}",
                           " / ".join(f"{a / b:.2f}x" for a, b in zip(stats, ref))]
             out.append(f"| {row['terrain']} | {row['N']} | {model} | {r['build'] * 1e3:.0f} | "
@@ -118,7 +119,8 @@ def main(argv=None) -> int:
     text = markdown(rows, info, args.repeats)
     print(text)
     if args.json:
-        Path(args.json).write_text(json.dumps({"machine": info, "rows": rows, "markdown": text}, indent=1))
+        Path(args.json).write_text(json.dumps({"machine": info, "rows": rows, "markdown": text},
+                                              indent=1))
     return 0
 
 

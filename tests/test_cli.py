@@ -123,3 +123,11 @@ def test_bad_model_options_are_one_line_errors(capsys, argv, message):
     status, out, err = run(capsys, "plan", "--terrain", "U", *argv)
     assert status == 2 and out == "" and err.count("\n") == 1
     assert err.startswith("walklib: error: ") and message in err
+
+
+def test_sweep_with_the_exact_pendulum(capsys):
+    status, out, _ = run(capsys, "sweep", "--terrain", "U", "--pendulum", "nonlinear", "--json")
+    d = json.loads(out)
+    assert status == 0 and d["sweep"][-1]["horizon"] == 13
+    assert d["sweep"][-1]["corr_full"] == pytest.approx(1.0, abs=1e-9)    # m = N: the full horizon
+    assert d["nominal_work"] == pytest.approx(13 * Walker(pendulum="nonlinear").pushoff_work, rel=1e-15)

@@ -143,3 +143,23 @@ def test_solve_refuses_a_start_speed_whose_first_step_cannot_exist():
     with pytest.raises(PlanError, match=r"at mid-stance speed 0\.100 the first step's length cannot take") as e:
         nlp.solve(nlp.Window(2), delta, w, v0=0.1, v_end=0.44, time_budget=2 * w.step_time)
     assert low > 0.1 and e.value.status == "step too short"
+
+
+@pytest.mark.parametrize("pendulum", ["linear", "nonlinear"])
+def test_stance_trajectory_with_varying_steps(pendulum):
+    """Each step falls to alpha_k - delta_k and lands at alpha_k + delta_k, with its own alpha_k;
+    the centre of mass does not jump when support passes to the new foot, S_k cos(delta_k) ahead."""
+    from walklib.stance import stance_trajectory
+    p = plan("P", Walker(pendulum=pendulum, step_length_exponent=BETA))
+    traj = stance_trajectory(p, samples_per_step=20)
+    alpha = np.arcsin(p.steps.step_length.to_numpy() / 2)
+    falls = traj[traj.phase == "fall"].groupby("i").tail(1)
+    rises = traj[traj.phase == "rise"].groupby("i").head(1)
+    ends = traj[traj.phase == "rise"].groupby("i").tail(1)
+    assert np.ptp(alpha) > 0.01
+    assert np.allclose(falls.leg_angle, alpha - p.steps.delta, atol=1e-9)
+    assert np.allclose(rises.leg_angle, -(alpha + p.steps.delta), atol=1e-9)
+    assert np.allclose(falls.com_x.to_numpy(), rises.com_x.to_numpy(), atol=1e-9)
+    assert np.allclose(falls.com_y.to_numpy(), rises.com_y.to_numpy(), atol=1e-9)
+    assert np.allclose(ends.speed, p.steps.midstance_speed, atol=1e-9)
+    assert traj.t.iloc[-1] == pytest.approx(p.total_time, abs=1e-9)

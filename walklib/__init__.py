@@ -22,9 +22,9 @@ from .simulate import simulate
 from .sweep import horizon_sweep
 from .persistence import persistence
 from .stance import stance_trajectory
-from . import datasets, stepmap, units
+from . import datasets, linearization, pendulum, steplength, stepmap, units
 
 __all__ = ["Walker", "Terrain", "TERRAIN_NAMES", "Plan", "plan", "STRATEGIES", "PlanError",
            "simulate", "horizon_sweep", "persistence", "stance_trajectory", "datasets", "stepmap",
-           "units"]
+           "units", "pendulum", "steplength", "linearization"]
 __version__ = "0.1.0"

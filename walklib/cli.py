@@ -48,7 +48,8 @@ def _add_terrain_and_walker(p: argparse.ArgumentParser):
     p.add_argument("--midstance-speed", type=float, default=MIDSTANCE_SPEED,
                    help=f"nominal mid-stance speed, sqrt(gL) (default {MIDSTANCE_SPEED})")
     p.add_argument("--pendulum", choices=PENDULUMS, default="linear",
-                   help="stance model: the paper's linearized pendulum or the exact one (default linear)")
+                   help="stance model: the paper's linearized pendulum or the exact one "
+                        "(default linear)")
     p.add_argument("--step-length-exponent", type=float, default=0.0, metavar="BETA",
                    help="step length ~ (mid-stance speed)^BETA step by step; 0 = fixed (default), "
                         f"{PREFERRED_EXPONENT} = human preferred")
@@ -97,10 +98,10 @@ def _cmd_plan(args) -> None:
     else:
         print(f"terrain {result.terrain_name}, strategy {result.strategy}"
               + (f", horizon {result.horizon}" if result.horizon else "")
-              + f"  (dimensionless: M = g = L = 1; alpha {walker.alpha}, mid-stance speed {walker.midstance_speed}, "
-                f"{walker.pendulum} pendulum"
-                + (f", step length ~ speed^{walker.step_length_exponent}" if not walker.fixed_step_length
-                   else "") + ")")
+              + f"  (dimensionless: M = g = L = 1; alpha {walker.alpha}, "
+                f"mid-stance speed {walker.midstance_speed}, {walker.pendulum} pendulum"
+                + ("" if walker.fixed_step_length
+                   else f", step length ~ speed^{walker.step_length_exponent}") + ")")
         print(result.steps.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
         print(f"total work     {result.total_work:.5f} MgL  (nominal {result.nominal_work:.5f}, "
               f"{result.work_change_percent:+.2f}%)")

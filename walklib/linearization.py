@@ -41,8 +41,10 @@ COMPARISON_COLUMNS = ("work_linear", "work_exact", "work_difference_percent", "w
                       "work_change_exact", "extra_work_ratio", "speed_correlation")
 
 
-def matched_walkers(speed: float = NOMINAL_GAIT["speed"], step_length: float = NOMINAL_GAIT["step_length"],
-                    leg_length: float = NOMINAL_GAIT["leg_length"], **options) -> tuple[Walker, Walker]:
+def matched_walkers(speed: float = NOMINAL_GAIT["speed"],
+                    step_length: float = NOMINAL_GAIT["step_length"],
+                    leg_length: float = NOMINAL_GAIT["leg_length"],
+                    **options) -> tuple[Walker, Walker]:
     """The linear and the exact walker of one gait: ``(linear, exact)``.
 
     Both from :meth:`Walker.from_si` with the same speed (m/s), step length (m) and leg
@@ -107,7 +109,8 @@ def pendulum_table(terrains, walkers: tuple[Walker, Walker] | None = None) -> pd
     Examples
     --------
     >>> table = pendulum_table(["U", "D"])
-    >>> table.index.tolist(), bool((table.work_change_exact.abs() < table.work_change_linear.abs()).all())
+    >>> smaller = table.work_change_exact.abs() < table.work_change_linear.abs()
+    >>> table.index.tolist(), bool(smaller.all())
     (['U', 'D'], True)
     """
     rows = {}
@@ -119,7 +122,7 @@ def pendulum_table(terrains, walkers: tuple[Walker, Walker] | None = None) -> pd
 
 
 def scaled_terrain(name: str, height_unit: float) -> Terrain:
-    """One of the paper's terrain profiles with its height unit (0.075 L) replaced by ``height_unit`` (L).
+    """A paper terrain profile with its height unit (0.075 L) replaced by ``height_unit`` (L).
 
     Examples
     --------
@@ -128,7 +131,8 @@ def scaled_terrain(name: str, height_unit: float) -> Terrain:
     """
     key = {"DUD": "D&UD"}.get(name, name)
     if key not in PROFILES or key == "level":
-        raise ValueError(f"unknown terrain profile {name!r}: choose one of {', '.join(TERRAIN_NAMES)}.")
+        raise ValueError(f"unknown terrain profile {name!r}: choose one of "
+                         f"{', '.join(TERRAIN_NAMES)}.")
     changes = np.asarray([float(c) for c in PROFILES[key]])
     return Terrain.from_heights(np.cumsum(changes) * height_unit, name=key)
 
@@ -151,7 +155,7 @@ def height_limit(name: str, walker: Walker) -> float:
 
 def height_sweep(name: str, height_units=None, walkers: tuple[Walker, Walker] | None = None,
                  points: int = 16) -> pd.DataFrame:
-    """Work of the linear and exact walkers as a profile's height unit grows to the feasibility limit.
+    """Work of the linear and exact walkers as a profile's height unit grows to its limit.
 
     Parameters
     ----------
@@ -181,8 +185,8 @@ def height_sweep(name: str, height_units=None, walkers: tuple[Walker, Walker] | 
 
 
 def step_length_sweep(name: str, step_lengths, speed: float = NOMINAL_GAIT["speed"],
-                      leg_length: float = NOMINAL_GAIT["leg_length"], height_unit: float = HEIGHT_UNIT,
-                      ) -> pd.DataFrame:
+                      leg_length: float = NOMINAL_GAIT["leg_length"],
+                      height_unit: float = HEIGHT_UNIT) -> pd.DataFrame:
     """Work of the linear and exact walkers of the same speed as the step length changes.
 
     Parameters
@@ -201,7 +205,8 @@ def step_length_sweep(name: str, step_lengths, speed: float = NOMINAL_GAIT["spee
     Examples
     --------
     >>> table = step_length_sweep("U", [0.6, 1.0])
-    >>> bool(abs(table.work_difference_percent.iloc[1]) > abs(table.work_difference_percent.iloc[0]))
+    >>> diff = table.work_difference_percent.abs()
+    >>> bool(diff.iloc[1] > diff.iloc[0])
     True
     """
     def case(s):
@@ -247,7 +252,7 @@ def first_exceeding(x, y, level: float = 1.0) -> float:
 
 
 def small_angle_error(angle):
-    """Relative overstatement of the linear pendulum's angle term: ``theta**2 / (2 (1 - cos theta)) - 1``.
+    """The linear pendulum's relative overstatement: ``theta**2 / (2 (1 - cos theta)) - 1``.
 
     About ``theta**2 / 12`` for small angles.
 
@@ -262,7 +267,7 @@ def small_angle_error(angle):
 
 
 def potential_energy_ratio(alpha, delta):
-    """Linear over exact potential energy of a height change: ``alpha delta / (sin(alpha) sin(delta))``.
+    """Linear over exact potential energy of a step: ``alpha delta / (sin(alpha) sin(delta))``.
 
     Over a step the linear pendulum gains ``2 alpha delta`` of potential energy (MgL), the
     difference of ``(alpha + delta)**2 / 2`` and ``(alpha - delta)**2 / 2``; the exact one

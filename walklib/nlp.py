@@ -124,7 +124,8 @@ def build(window: Window, method: str = "sqpmethod", model: tuple = PAPER_MODEL)
     stepmap.check_pendulum(pendulum)
     P, vplus, v = ca.SX.sym("P", n), ca.SX.sym("vplus", n), ca.SX.sym("v", n)
     ground, v0, v_end, budget, alpha, T = (ca.SX.sym(s, k) for s, k in (
-        ("delta" if fixed else "db", n), ("v0", 1), ("v_end", 1), ("budget", 1), ("alpha", 1), ("T", 1)))
+        ("delta" if fixed else "db", n), ("v0", 1), ("v_end", 1), ("budget", 1), ("alpha", 1),
+        ("T", 1)))
     V, beta = ca.SX.sym("V"), ca.SX.sym("beta")
     g, tau, rise = [], [], []
     v_start = v0
@@ -138,7 +139,8 @@ def build(window: Window, method: str = "sqpmethod", model: tuple = PAPER_MODEL)
         v_minus = stepmap.pre_transition_speed(v_start, d, a, pendulum)
         g.append(vplus[k] - stepmap.post_transition_speed(v_minus, P[k], a))
         g.append(v[k] ** 2 - stepmap.midstance_speed_squared(vplus[k], d, a, pendulum))
-        tau.append(stepmap.fall_time(v_start, d, a, pendulum) + stepmap.rise_time(v[k], d, a, pendulum))
+        tau.append(stepmap.fall_time(v_start, d, a, pendulum)
+                   + stepmap.rise_time(v[k], d, a, pendulum))
         v_start = v[k]
     tau = ca.vertcat(*tau)
     if window.end_speed:
@@ -155,8 +157,9 @@ def build(window: Window, method: str = "sqpmethod", model: tuple = PAPER_MODEL)
     params = [ground, v0, v_end, budget, alpha, T] + ([] if fixed else [V, beta])
     problem = {"x": ca.vertcat(P, vplus, v), "p": ca.vertcat(*params), "f": f, "g": ca.vertcat(*g)}
     options = _SQP_OPTIONS if method == "sqpmethod" else _IPOPT_OPTIONS
-    name = f"window{n}_{window.objective}_{method}" + ("" if model == PAPER_MODEL else
-                                                      f"_{pendulum}_{'fixed' if fixed else 'varying'}")
+    name = f"window{n}_{window.objective}_{method}"
+    if model != PAPER_MODEL:
+        name += f"_{pendulum}_{'fixed' if fixed else 'varying'}"
     return ca.nlpsol(name, method, problem, options)
 
 
@@ -188,8 +191,8 @@ def bounds(window: Window, delta, walker) -> tuple[np.ndarray, np.ndarray, np.nd
         return lbx, np.full(3 * n, np.inf), np.zeros(n_eq), np.zeros(n_eq)
     # v_k starts step k + 1: keep it where that step's geometry exists.
     changes = _height_changes(delta, walker)
-    ranges = [steplength.speed_range(db, walker.alpha, walker.midstance_speed, walker.step_length_exponent)
-              for db in changes]
+    ranges = [steplength.speed_range(db, walker.alpha, walker.midstance_speed,
+                                     walker.step_length_exponent) for db in changes]
     low = [max(MIN_MIDSTANCE_SPEED, r[0]) for r in ranges[1:]] + [MIN_MIDSTANCE_SPEED]
     high = min(r[1] for r in ranges)
     lbx = np.concatenate([np.zeros(n), np.zeros(n), low])
@@ -204,7 +207,8 @@ def _height_changes(delta, walker) -> np.ndarray:
     return walker.step_length * np.sin(np.asarray(delta, dtype=float))
 
 
-def parameters(window: Window, delta, walker, v0: float, v_end: float, time_budget: float) -> np.ndarray:
+def parameters(window: Window, delta, walker, v0: float, v_end: float,
+               time_budget: float) -> np.ndarray:
     """The parameter vector ``p`` of :func:`build`'s problem for a walker (see its layout there).
 
     Examples
@@ -243,8 +247,8 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
         low, high = steplength.speed_range(first, walker.alpha, walker.midstance_speed,
                                            walker.step_length_exponent, margin=0.0)
         if not low < v0 < high:
-            raise PlanError(f"at mid-stance speed {v0:.3f} the first step's length cannot take its height "
-                            f"change of {first:+.3f} L", status="step too short",
+            raise PlanError(f"at mid-stance speed {v0:.3f} the first step's length cannot take "
+                            f"its height change of {first:+.3f} L", status="step too short",
                             hint="a larger start speed or smaller height changes")
     x0 = initial_guess(n, walker) if x0 is None else np.asarray(x0, dtype=float)
     x0 = np.minimum(np.maximum(x0, lbx + 1e-9), ubx - 1e-9)

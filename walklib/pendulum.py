@@ -118,7 +118,10 @@ def energy_angle_term(angle):
     >>> round(float(energy_angle_term(0.41)), 6), round(0.41**2, 6)
     (0.165758, 0.1681)
     """
-    s = _sin(angle / 2) if isinstance(angle, float) or _is_symbolic(angle) else np.sin(np.asarray(angle) / 2)
+    if isinstance(angle, float) or _is_symbolic(angle):
+        s = _sin(angle / 2)
+    else:
+        s = np.sin(np.asarray(angle) / 2)
     return 4 * s * s
 
 

@@ -35,7 +35,7 @@ class Plan:
     ----------
     steps : pandas.DataFrame
         Columns ``i, height, delta, pushoff_impulse, pushoff_work, collision_work,
-        step_time, midstance_speed, stride_speed, time_gain``
+        step_time, midstance_speed, stride_speed, time_gain, step_length``
         (units in :data:`walklib.simulate.STEP_COLUMNS`).
     terrain, walker, strategy, horizon
         What was planned.
@@ -99,8 +99,8 @@ class Plan:
         w = self.walker
         return {
             "terrain": self.terrain_name, "strategy": self.strategy, "horizon": self.horizon,
-            "walker": {"alpha": w.alpha, "midstance_speed": w.midstance_speed, "pendulum": w.pendulum,
-                       "step_length_exponent": w.step_length_exponent},
+            "walker": {"alpha": w.alpha, "midstance_speed": w.midstance_speed,
+                       "pendulum": w.pendulum, "step_length_exponent": w.step_length_exponent},
             "nominal": w.nominal(),
             "total_work": self.total_work, "nominal_work": self.nominal_work,
             "work_change_percent": self.work_change_percent, "total_time": self.total_time,

@@ -57,16 +57,17 @@ def simulate(terrain: Terrain, impulses, walker: Walker | None = None,
     if impulses.shape != deltas.shape:
         raise ValueError(f"need one push-off per step: {len(deltas)} steps, got {impulses.size} impulses.")
     n = len(deltas)
-    rows = {c: np.empty(n) for c in ("midstance_speed", "step_time", "pushoff_work", "collision_work",
-                                     "delta", "step_length")}
+    rows = {c: np.empty(n) for c in ("midstance_speed", "step_time", "pushoff_work",
+                                     "collision_work", "delta", "step_length")}
     v = walker.midstance_speed if v0 is None else v0
     for k in range(n):
         alpha, delta = walker.step_geometry(v, deltas[k])
         if not abs(delta) < alpha:
             raise PlanError(
                 f"the step onto footfall i={k - terrain.pad} of terrain {terrain.name!r}, taken at "
-                f"mid-stance speed {v:.3f}, is {2 * np.sin(alpha):.3f} L long: too short for its height "
-                f"change of {walker.step_length * np.sin(deltas[k]):+.3f} L", status="step too short",
+                f"mid-stance speed {v:.3f}, is {2 * np.sin(alpha):.3f} L long: too short for its "
+                f"height change of {walker.step_length * np.sin(deltas[k]):+.3f} L",
+                status="step too short",
                 hint="walk faster before the step (strategy 'min-work'), or lower the step")
         s = stepmap.step(v, impulses[k], delta, alpha, walker.pendulum)
         rows["delta"][k], rows["step_length"][k] = delta, 2 * np.sin(alpha)

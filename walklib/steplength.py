@@ -80,7 +80,7 @@ def step_alpha(v, alpha, nominal_speed, exponent):
 
 
 def landing_angle(height_change, alpha):
-    """Landing angle of eq 2 for a step of half inter-leg angle ``alpha``: ``asin(db / (2 sin alpha))``.
+    """Landing angle (eq 2) of a step of half inter-leg angle alpha: ``asin(db / (2 sin alpha))``.
 
     NaN (no warning) where the step is shorter than the height change.
 
@@ -102,7 +102,7 @@ def speed_range(height_change, alpha, nominal_speed, exponent, margin: float = 1
     and the legs at most 90 degrees apart needs ``alpha_k < pi/4``. With
     ``sin(alpha_k) = sin(alpha) (v / V)**beta`` both are bounds on ``v``:
 
-        V (|db| / (2 sin(alpha)**2)) ** (1 / (2 beta))  <  v  <  V (sin(pi/4) / sin(alpha)) ** (1 / beta).
+        V (|db| / (2 sin(alpha)**2))**(1 / (2 beta))  <  v  <  V (sin(pi/4) / sin(alpha))**(1/beta).
 
     Returns ``(low, high)``, each moved inward by the relative ``margin``; ``(0, inf)``
     for a fixed step length.

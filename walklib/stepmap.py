@@ -75,7 +75,8 @@ def check_pendulum(pendulum: str) -> str:
     ValueError: unknown pendulum 'exact': use 'linear' (the paper's) or 'nonlinear' (exact).
     """
     if pendulum not in PENDULUMS:
-        raise ValueError(f"unknown pendulum {pendulum!r}: use 'linear' (the paper's) or 'nonlinear' (exact).")
+        raise ValueError(f"unknown pendulum {pendulum!r}: use 'linear' (the paper's) or "
+                         "'nonlinear' (exact).")
     return pendulum
 
 
@@ -146,7 +147,7 @@ def midstance_speed_squared(v_plus, delta, alpha, pendulum="linear"):
 
 
 def rise_threshold(delta, alpha, pendulum="linear"):
-    """Least post-transition speed that carries the new stance leg from ``alpha + delta`` to vertical.
+    """Least post-transition speed that carries the new leg from ``alpha + delta`` to vertical.
 
     ``alpha + delta`` for the linear pendulum, ``2 sin((alpha + delta) / 2)`` for the exact one:
     the speed whose square equals :func:`angle_term` of the landing angle.

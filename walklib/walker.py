@@ -75,13 +75,14 @@ class Walker:
         if self.alpha >= math.pi / 4:
             raise ValueError(f"Walker alpha must be below pi/4 (legs at most 90 degrees apart), got {self.alpha!r}.")
         if not isinstance(self.pendulum, str) or self.pendulum not in stepmap.PENDULUMS:
-            raise ValueError(f"Walker pendulum must be 'linear' (the paper's) or 'nonlinear' (exact), "
-                             f"got {self.pendulum!r}.")
+            raise ValueError(f"Walker pendulum must be 'linear' (the paper's) or 'nonlinear' "
+                             f"(exact), got {self.pendulum!r}.")
         beta = self.step_length_exponent
         if (isinstance(beta, bool) or not isinstance(beta, numbers.Real) or not math.isfinite(beta)
                 or not 0 <= beta <= 1):
-            raise ValueError(f"Walker step_length_exponent must be a number from 0 (fixed step length) to 1 "
-                             f"(human preferred: {steplength.PREFERRED_EXPONENT}), got {beta!r}.")
+            raise ValueError(f"Walker step_length_exponent must be a number from 0 (fixed step "
+                             f"length) to 1 (human preferred: {steplength.PREFERRED_EXPONENT}), "
+                             f"got {beta!r}.")
 
     @classmethod
     def from_si(cls, speed: float, leg_length: float = 1.0, step_length: float | None = None,
@@ -106,8 +107,10 @@ class Walker:
         The same gait walked by the exact pendulum needs a faster mid-stance:
 
         >>> exact = Walker.from_si(1.5, 1.0, 0.7975, pendulum="nonlinear")
-        >>> bool(abs(exact.stride_speed - w.stride_speed) < 1e-12), bool(exact.midstance_speed > w.midstance_speed)
-        (True, True)
+        >>> bool(abs(exact.stride_speed - w.stride_speed) < 1e-12)
+        True
+        >>> bool(exact.midstance_speed > w.midstance_speed)
+        True
         """
         for name, value in (("speed", speed), ("leg_length", leg_length), ("gravity", gravity)):
             if not math.isfinite(value) or value <= 0:
@@ -134,7 +137,8 @@ class Walker:
     @property
     def pre_transition_speed(self) -> float:
         """Nominal speed just before the transition (paper: 0.601 sqrt(gL))."""
-        return float(stepmap.pre_transition_speed(self.midstance_speed, 0.0, self.alpha, self.pendulum))
+        return float(stepmap.pre_transition_speed(self.midstance_speed, 0.0, self.alpha,
+                                                  self.pendulum))
 
     @property
     def post_transition_speed(self) -> float:
@@ -193,8 +197,10 @@ class Walker:
         >>> Walker().step_alpha(0.3)
         0.41
         >>> w = Walker(step_length_exponent=0.42)
-        >>> bool(abs(w.step_alpha(w.midstance_speed) - w.alpha) < 1e-15), bool(w.step_alpha(0.5) > w.alpha)
-        (True, True)
+        >>> bool(abs(w.step_alpha(w.midstance_speed) - w.alpha) < 1e-15)
+        True
+        >>> bool(w.step_alpha(0.5) > w.alpha)
+        True
         """
         if self.fixed_step_length:
             return self.alpha
@@ -267,7 +273,7 @@ class Walker:
 
 
 def _exact_midstance_speed(alpha: float, half_step_time: float, linear_speed: float) -> float:
-    """Mid-stance speed whose exact-pendulum half step (vertical to ``alpha``) takes ``half_step_time``.
+    """Mid-stance speed whose exact half step (vertical to ``alpha``) takes ``half_step_time``.
 
     The exact time is longer than the linear one, ``asinh(alpha / v)``, and shorter than
     ``asinh(alpha / v) / cos(alpha / 2)``, which brackets the root.

@@ -8,7 +8,8 @@ them; none calls ``plt.show()``.
 - :mod:`walklib.plotting.comparison`: the model against the human data (Figs 7-8).
 - :mod:`walklib.plotting.beyond`: the exact pendulum and speed-dependent step lengths.
 """
-from .beyond import PAIR_STYLES, plot_paired_bars, plot_plan_pairs, plot_small_angle_error, plot_work_difference
+from .beyond import (PAIR_STYLES, plot_paired_bars, plot_plan_pairs, plot_small_angle_error,
+                     plot_work_difference)
 from .comparison import (TERRAIN_COLORS, demeaned_speeds, mean_horizon_correlation, plot_correlation_bars,
                          plot_fluctuation_scatter, plot_horizon_correlations, plot_log_likelihood_null,
                          plot_model_vs_human)
@@ -22,4 +23,5 @@ __all__ = ["LABELS", "HORIZON_CMAP", "plot_terrain", "plot_plan", "plot_strategi
            "plot_human_subjects", "plot_human_speeds", "plot_human_terrains", "TERRAIN_COLORS",
            "demeaned_speeds", "plot_model_vs_human", "plot_fluctuation_scatter", "plot_correlation_bars",
            "plot_log_likelihood_null", "mean_horizon_correlation", "plot_horizon_correlations",
-           "PAIR_STYLES", "plot_plan_pairs", "plot_paired_bars", "plot_work_difference", "plot_small_angle_error"]
+           "PAIR_STYLES", "plot_plan_pairs", "plot_paired_bars", "plot_work_difference",
+           "plot_small_angle_error"]

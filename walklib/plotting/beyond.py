@@ -59,8 +59,8 @@ def plot_plan_pairs(pairs, labels=("linear", "exact"), column="stride_speed", ax
     if new:
         ncols = min(ncols, len(names))
         nrows = int(np.ceil(len(names) / ncols))
-        fig, axes = plt.subplots(nrows, ncols, figsize=(max(2.0 * ncols, 5.0), 2.0 * nrows + 0.4), sharey=True,
-                                 squeeze=False, constrained_layout=True)
+        fig, axes = plt.subplots(nrows, ncols, figsize=(max(2.0 * ncols, 5.0), 2.0 * nrows + 0.4),
+                                 sharey=True, squeeze=False, constrained_layout=True)
         for ax in axes.flat[len(names):]:
             ax.axis("off")
     axes = np.ravel(axes)
@@ -80,7 +80,8 @@ def plot_plan_pairs(pairs, labels=("linear", "exact"), column="stride_speed", ax
     elif len(axes) > len(names):      # a spare (hidden) panel of the grid
         axes[len(names)].legend(handles=handles, loc="center", fontsize="small")
     else:
-        axes[0].figure.legend(handles=handles, loc="outside upper center", ncols=2, fontsize="small")
+        axes[0].figure.legend(handles=handles, loc="outside upper center", ncols=2,
+                              fontsize="small")
     return axes[:len(names)]
 
 
@@ -101,7 +102,7 @@ def plot_paired_bars(first, second, labels=("linear", "exact"), ylabel="", ax=No
 
     Examples
     --------
-    >>> ax = plot_paired_bars({"U": 9.8, "D": -7.6}, {"U": 9.5, "D": -7.4}, ylabel="work change (%)")
+    >>> ax = plot_paired_bars({"U": 9.8, "D": -7.6}, {"U": 9.5, "D": -7.4}, ylabel="work (%)")
     >>> [round(float(p.get_height()), 1) for p in ax.patches]
     [9.8, -7.6, 9.5, -7.4]
     """
@@ -111,13 +112,15 @@ def plot_paired_bars(first, second, labels=("linear", "exact"), ylabel="", ax=No
     names = list(first)
     x = np.arange(len(names))
     face = [colors.get(n, "0.6") for n in names]
-    ax.bar(x - 0.2, [first[n] for n in names], width=0.4, color=face, edgecolor="k", label=labels[0])
-    ax.bar(x + 0.2, [second[n] for n in names], width=0.4, color="white", edgecolor=face, hatch="///",
-           label=labels[1])
+    ax.bar(x - 0.2, [first[n] for n in names], width=0.4, color=face, edgecolor="k",
+           label=labels[0])
+    ax.bar(x + 0.2, [second[n] for n in names], width=0.4, color="white", edgecolor=face,
+           hatch="///", label=labels[1])
     ax.axhline(0, color="k", linewidth=0.6)
     ax.set_xticks(x, names)
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize="small", loc="lower center", bbox_to_anchor=(0.5, 1.0), ncols=2, frameon=False)
+    ax.legend(fontsize="small", loc="lower center", bbox_to_anchor=(0.5, 1.0), ncols=2,
+              frameon=False)
     return ax
 
 
@@ -178,7 +181,8 @@ def plot_small_angle_error(alpha, deltas=(), ax=None, angle_max=np.pi / 4):
     ax.plot(theta, 100 * theta**2 / 12, color="0.5", linestyle=":", label=r"$\theta^2/12$")
     ax.axvline(alpha, color="tab:blue", label=r"$\alpha$")
     for delta in deltas:
-        for angle, name in ((alpha - delta, r"$\alpha - \delta$"), (alpha + delta, r"$\alpha + \delta$")):
+        for angle, name in ((alpha - delta, r"$\alpha - \delta$"),
+                            (alpha + delta, r"$\alpha + \delta$")):
             ax.axvline(angle, color="tab:blue", linestyle="--", linewidth=0.8)
             ax.annotate(name, (angle, 100 * small_angle_error(angle)),
                         textcoords="offset points", xytext=(4, -12), fontsize="small")

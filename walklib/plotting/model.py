@@ -135,7 +135,8 @@ def plot_step_map(walker=None, impulses=None, deltas=(0.0,), ax=None, speeds=Non
     ax = axes_or_new(ax)
     for impulse in impulses:
         for delta in deltas:
-            nxt = stepmap.step(speeds, impulse, delta, walker.alpha, walker.pendulum).next_midstance_speed
+            nxt = stepmap.step(speeds, impulse, delta, walker.alpha,
+                               walker.pendulum).next_midstance_speed
             ax.plot(speeds, nxt, label=f"$P$ = {impulse:.3f}, $\\delta$ = {delta:+.3f}")
     ax.plot(speeds, speeds, color="0.6", linestyle=":", label="$v_{i+1} = v_i$")
     ax.set(xlabel=r"mid-stance speed $v_i$ ($\sqrt{gL}$)", ylabel=r"next mid-stance speed $v_{i+1}$ ($\sqrt{gL}$)")
