@@ -1,5 +1,6 @@
 format: jb-book
 root: book/intro
+# Final order of the course (issue 7). Chapters are added here as they are written.
 parts:
   - caption: The model
     numbered: true

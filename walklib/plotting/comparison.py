@@ -9,9 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ._common import axes_or_new, mark_first_uneven
-
-#: One colour per terrain, shared by the figures of the model against the human data (Fig. 8).
-TERRAIN_COLORS = dict(zip(("U", "D", "P", "UD", "D&UD", "C1", "C2"), plt.cm.tab10.colors))
+from .colors import TERRAIN_COLORS
 
 
 def demeaned_speeds(model, speeds):

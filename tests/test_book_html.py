@@ -1,0 +1,151 @@
+"""What a reader sees: the book built by the README's main command, checked page by page.
+
+The book is built once per test session into a temporary folder with ``make book``, with
+``MPLBACKEND=Agg`` in the environment on purpose: an inherited non-inline backend once silenced
+every figure of the book while the build and nbval both passed. Set ``WALKLIB_BOOK_HTML`` to the
+``_build`` folder of an existing build to check that build instead.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+from bs4 import BeautifulSoup
+
+from book_sources import ROOT, chapter_files, figure_cells, load_notebook, rendered_code_cells
+
+pytestmark = pytest.mark.book
+
+
+@pytest.fixture(scope="module")
+def build_dir(tmp_path_factory) -> Path:
+    given = os.environ.get("WALKLIB_BOOK_HTML")
+    if given:
+        return Path(given)
+    out = tmp_path_factory.mktemp("book")
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    proc = subprocess.run(["make", "--no-print-directory", "book", f"BOOK_OUT={out}"], cwd=ROOT,
+                          env=env, capture_output=True, text=True, timeout=1800)
+    log = (proc.stdout + proc.stderr)[-6000:]
+    assert proc.returncode == 0, f"`make book` failed (exit {proc.returncode}); its log ends:\n{log}"
+    (out / "_build" / "build.log").write_text(proc.stdout + proc.stderr)
+    return out / "_build"
+
+
+def page(build_dir: Path, doc: str) -> BeautifulSoup:
+    path = build_dir / "html" / f"{doc}.html"
+    assert path.is_file(), f"{doc}: no page {path} in the built book"
+    return BeautifulSoup(path.read_text(encoding="utf-8"), "html.parser")
+
+
+def article(soup: BeautifulSoup):
+    """The page's own content (not the navigation)."""
+    main = soup.select_one("article.bd-article") or soup.select_one("main")
+    assert main is not None, "page has no article element"
+    return main
+
+
+CHAPTERS = chapter_files()
+NOTEBOOKS = [doc for doc in CHAPTERS if (ROOT / f"{doc}.ipynb").is_file()]
+
+
+@pytest.mark.parametrize("doc", CHAPTERS)
+def test_every_page_of_the_toc_is_built(build_dir, doc):
+    body = article(page(build_dir, doc))
+    assert body.find("h1"), f"{doc}: the page has no title"
+
+
+@pytest.mark.parametrize("doc", NOTEBOOKS)
+def test_every_figure_cell_shows_a_captioned_image_with_alt_text(build_dir, doc):
+    nb = load_notebook(ROOT / f"{doc}.ipynb")
+    cells = rendered_code_cells(nb)
+    rendered = article(page(build_dir, doc)).select("div.cell")
+    assert len(rendered) == len(cells), (
+        f"{doc}: {len(cells)} code cells should be shown, the page has {len(rendered)}")
+    figures = figure_cells(nb)
+    assert figures, f"{doc}: a chapter without a single figure"
+    for index, cell in figures:
+        div = rendered[cells.index(cell)]
+        first_line = "".join(cell["source"]).splitlines()[0]
+        images = div.find_all("img")
+        assert images, f"{doc}: the figure cell starting {first_line!r} shows no image"
+        name = cell["metadata"]["mystnb"]["figure"]["name"]
+        figure = div.find("figure", id=name)
+        assert figure is not None, f"{doc}: no <figure id={name!r}> for the cell {first_line!r}"
+        caption = figure.find("figcaption")
+        assert caption is not None and len(caption.get_text(strip=True)) > 20, (
+            f"{doc}: figure {name!r} has no real caption")
+        for img in images:
+            alt = (img.get("alt") or "").strip()
+            src = img.get("src", "")
+            assert alt and alt != src and not re.search(r"\.(png|svg|jpe?g)$", alt), (
+                f"{doc}: figure {name!r} has alt text {alt!r}; describe the figure instead")
+            if src.startswith("data:"):
+                continue
+            assert (build_dir / "html" / Path(doc).parent / src).resolve().is_file(), (
+                f"{doc}: image {src} of figure {name!r} is missing from the build")
+
+
+@pytest.mark.parametrize("doc", CHAPTERS)
+def test_no_page_shows_an_error_or_a_traceback(build_dir, doc):
+    body = article(page(build_dir, doc))
+    text = body.get_text(" ")
+    assert "Traceback (most recent call last)" not in text, f"{doc} shows a traceback"
+    assert not body.select(".output.traceback, .output.error"), f"{doc} shows an error output"
+    for stream in body.select("div.output.stderr"):
+        words = stream.get_text(" ")
+        assert not re.search(r"Error|Warning|WARNING|Exception", words), (
+            f"{doc} shows a warning or error on stderr: {words[:300]!r}")
+    raw = re.findall(r"\{(?:glue|numref|cite|ref|eq)[^}]*\}`", text)
+    assert not raw, f"{doc} shows unresolved MyST roles: {raw[:5]}"
+
+
+@pytest.mark.parametrize("doc", CHAPTERS)
+def test_math_is_typeset_from_the_built_site(build_dir, doc):
+    soup = page(build_dir, doc)
+    scripts = [s["src"] for s in soup.find_all("script", src=True) if "mathjax" in s["src"].lower()]
+    if not article(soup).select(".math, span.math, div.math"):
+        return
+    assert scripts, f"{doc} has equations but loads no MathJax"
+    if shutil.which("npm") is None:
+        pytest.skip("npm is absent: the build falls back to MathJax from the CDN, by design")
+    src = scripts[0]
+    assert "://" not in src, f"{doc} loads MathJax from the network ({src}), not from the site"
+    local = (build_dir / "html" / Path(doc).parent / src).resolve()
+    assert local.is_file(), f"{doc}: MathJax at {src} is missing from the built site"
+
+
+def test_references_page_lists_the_paper_and_chapters_link_to_it(build_dir):
+    refs = article(page(build_dir, "book/references")).get_text(" ")
+    for needle in ("Humans plan for the near future", "10.1073/pnas.2211405120",
+                   "Humans optimally anticipate", "CC BY 4.0"):
+        assert needle in refs, f"references page lacks {needle!r}"
+    cited = [doc for doc in CHAPTERS
+             if article(page(build_dir, doc)).select('a[href*="references.html#id"]')]
+    assert len(cited) >= len(NOTEBOOKS), (
+        f"only {cited} cite the bibliography; every chapter should cite its sources")
+
+
+def test_title_page_names_the_project(build_dir):
+    soup = page(build_dir, "book/intro")
+    config = yaml.safe_load((ROOT / "_config.yml").read_text())
+    assert "project" in config["author"].lower()
+    assert config["author"] in soup.get_text(" "), "the title page does not show the author line"
+    assert not soup.select("img.logo__image"), "an empty logo is shown"
+
+
+def test_no_launch_button_points_at_a_made_up_repository(build_dir):
+    config = yaml.safe_load((ROOT / "_config.yml").read_text())
+    url = config["repository"]["url"]
+    soup = page(build_dir, NOTEBOOKS[0])
+    links = [a["href"] for a in soup.find_all("a", href=True)
+             if re.search(r"mybinder|colab\.research|github\.com/[^/]+/[^/]+/(issues|blob)", a["href"])]
+    if url:
+        assert any(url.rstrip("/").split("github.com/")[-1] in h for h in links), links
+    else:
+        assert not links, f"launch/repository links with no repository set: {links}"
