@@ -114,7 +114,7 @@ def test_math_is_typeset_from_the_built_site(build_dir, doc):
     assert scripts, f"{doc} has equations but loads no MathJax"
     if shutil.which("npm") is None:
         pytest.skip("npm is absent: the build falls back to MathJax from the CDN, by design")
-    src = scripts[0]
+    src = scripts[0].split("?")[0]  # Sphinx appends ?v=<hash> on incremental builds
     assert "://" not in src, f"{doc} loads MathJax from the network ({src}), not from the site"
     local = (build_dir / "html" / Path(doc).parent / src).resolve()
     assert local.is_file(), f"{doc}: MathJax at {src} is missing from the built site"
