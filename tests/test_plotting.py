@@ -103,7 +103,8 @@ def test_plot_horizon_sweep_draws_the_table_and_one_line_per_horizon():
     assert len(axes) == 4
     speed, work, per_step, corr = axes
     assert len(_data_lines(speed)) == 1 + 3  # full horizon plus three horizons
-    np.testing.assert_allclose(_data_lines(work)[0].get_ydata(), plans["full"].steps.pushoff_work)
+    (full_line,) = [ln for ln in work.lines if ln.get_gid() == "full-horizon"]
+    np.testing.assert_allclose(full_line.get_ydata(), plans["full"].steps.pushoff_work)
     np.testing.assert_allclose(per_step.lines[0].get_ydata(), table.work_per_step)
     np.testing.assert_allclose(corr.lines[0].get_ydata(), table.corr_full)
     # reference lines: the full-horizon work per step, and rho = 0.9

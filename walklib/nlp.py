@@ -84,19 +84,40 @@ class Solution(NamedTuple):
     status: str
 
 
-@functools.lru_cache(maxsize=None)
-def build(window: Window, method: str = "sqpmethod"):
-    """Build (once, then cached) the CasADi solver of a window shape.
+class Formulation(NamedTuple):
+    """The symbolic problem of one window shape (CasADi SX), before any solver is attached."""
+
+    x: ca.SX      # decision variables [P_0..P_n-1, vplus_0.., v_0..]
+    p: ca.SX      # parameters [delta_0..delta_n-1, v0, v_end, budget, alpha, T]
+    f: ca.SX      # objective
+    g: ca.SX      # equality constraints (all = 0)
+    tau: ca.SX    # step times, mid-stance to mid-stance
+
+
+def formulate(window: Window) -> Formulation:
+    """The symbolic NLP of a window: variables, parameters, objective, constraints, step times.
+
+    For each step k the constraints are the step map of :mod:`walklib.stepmap`
+    (multiple shooting): ``vplus_k`` equals the post-transition speed reached from
+    the previous mid-stance speed with push-off ``P_k`` (eq 1), and ``v_k**2``
+    equals the mid-stance speed squared after rising from ``vplus_k``. Then,
+    optionally, the last mid-stance speed equals ``v_end`` and the step times add
+    up to ``budget``.
 
     Examples
     --------
-    >>> build(Window(4)) is build(Window(4))
-    True
+    >>> form = formulate(Window(1))
+    >>> form.x.size1(), form.p.size1(), form.g.size1()
+    (3, 6, 4)
+    >>> str(form.f)
+    '(sq(P_0)/2)'
     """
     n = window.n
-    P, vplus, v = ca.SX.sym("P", n), ca.SX.sym("vplus", n), ca.SX.sym("v", n)
-    delta, v0, v_end, budget, alpha, T = (ca.SX.sym(s, k) for s, k in (
-        ("delta", n), ("v0", 1), ("v_end", 1), ("budget", 1), ("alpha", 1), ("T", 1)))
+    P = ca.vertcat(*(ca.SX.sym(f"P_{k}") for k in range(n)))
+    vplus = ca.vertcat(*(ca.SX.sym(f"vplus_{k}") for k in range(n)))
+    v = ca.vertcat(*(ca.SX.sym(f"v_{k}") for k in range(n)))
+    delta = ca.vertcat(*(ca.SX.sym(f"delta_{k}") for k in range(n)))
+    v0, v_end, budget, alpha, T = (ca.SX.sym(s) for s in ("v0", "v_end", "budget", "alpha", "T"))
     g, tau = [], []
     v_start = v0
     for k in range(n):
@@ -116,10 +137,54 @@ def build(window: Window, method: str = "sqpmethod"):
         f = ca.sumsqr(tau - T)
     else:
         raise ValueError(f"unknown objective {window.objective!r}: use 'work' or 'timing'.")
-    problem = {"x": ca.vertcat(P, vplus, v), "p": ca.vertcat(delta, v0, v_end, budget, alpha, T),
-               "f": f, "g": ca.vertcat(*g)}
+    return Formulation(x=ca.vertcat(P, vplus, v), p=ca.vertcat(delta, v0, v_end, budget, alpha, T),
+                       f=f, g=ca.vertcat(*g), tau=tau)
+
+
+@functools.lru_cache(maxsize=None)
+def build(window: Window, method: str = "sqpmethod"):
+    """Build (once, then cached) the CasADi solver of a window shape.
+
+    Examples
+    --------
+    >>> build(Window(4)) is build(Window(4))
+    True
+    """
+    form = formulate(window)
+    problem = {"x": form.x, "p": form.p, "f": form.f, "g": form.g}
     options = _SQP_OPTIONS if method == "sqpmethod" else _IPOPT_OPTIONS
-    return ca.nlpsol(f"window{n}_{window.objective}_{method}", method, problem, options)
+    return ca.nlpsol(f"window{window.n}_{window.objective}_{method}", method, problem, options)
+
+
+def lower_bounds(delta, walker) -> np.ndarray:
+    """Lower bounds of the decision variables ``[P, vplus, v]`` (no upper bounds).
+
+    ``P >= 0`` (push-off only pushes); ``vplus_k >= alpha + delta_k`` (plus a
+    margin: the walker must rise past the landing angle to reach mid-stance);
+    ``v_k >= MIN_MIDSTANCE_SPEED`` (keeps the step times finite).
+
+    Examples
+    --------
+    >>> from walklib.walker import Walker
+    >>> lower_bounds([0.0, 0.1], Walker()).round(6).tolist()
+    [0.0, 0.0, 0.410001, 0.510001, 0.001, 0.001]
+    """
+    delta = np.asarray(delta, dtype=float)
+    n = delta.size
+    return np.concatenate([np.zeros(n), walker.alpha + delta + RISE_MARGIN, np.full(n, MIN_MIDSTANCE_SPEED)])
+
+
+def parameters(delta, walker, v0: float, v_end: float, time_budget: float) -> np.ndarray:
+    """The parameter vector ``[delta, v0, v_end, budget, alpha, T]`` of a window.
+
+    Examples
+    --------
+    >>> from walklib.walker import Walker
+    >>> parameters([0.0], Walker(), 0.44, 0.44, 1.665).round(3).tolist()
+    [0.0, 0.44, 0.44, 1.665, 0.41, 1.665]
+    """
+    delta = np.asarray(delta, dtype=float)
+    return np.concatenate([delta, [v0, v_end, time_budget, walker.alpha, walker.step_time]])
 
 
 def initial_guess(n: int, walker) -> np.ndarray:
@@ -139,10 +204,10 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
     """
     n = window.n
     delta = np.asarray(delta, dtype=float)
-    lbx = np.concatenate([np.zeros(n), walker.alpha + delta + RISE_MARGIN, np.full(n, MIN_MIDSTANCE_SPEED)])
+    lbx = lower_bounds(delta, walker)
     x0 = initial_guess(n, walker) if x0 is None else np.asarray(x0, dtype=float)
     x0 = np.maximum(x0, lbx + 1e-9)
-    p = np.concatenate([delta, [v0, v_end, time_budget, walker.alpha, walker.step_time]])
+    p = parameters(delta, walker, v0, v_end, time_budget)
     status = ""
     for method in ("sqpmethod", "ipopt"):
         solver = build(window, method)

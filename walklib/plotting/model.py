@@ -1,7 +1,10 @@
 """Figures of the model: terrains, plans, the step map, stance motion and horizon sweeps.
 
 Per-step quantities are plotted against the paper's step index ``i``
-(0 = first uneven footfall, marked by a dashed line).
+(0 = first uneven footfall, marked by a dashed line), or with ``x="time"``
+against time as in the paper's Figs 2D and 4 (:mod:`walklib.timeline`: t = 0 at
+the mid-stance of step i = 0; push-off and collision at their footfall instants,
+everything else at the mid-stance that ends the step).
 
 Examples
 --------
@@ -20,6 +23,7 @@ from matplotlib.colors import ListedColormap, Normalize
 from matplotlib.ticker import MaxNLocator
 
 from .. import stepmap
+from ..timeline import footfall_times, midstance_times
 from ..walker import Walker
 from ._common import FIRST_UNEVEN, axes_or_new, mark_first_uneven
 
@@ -35,16 +39,60 @@ LABELS = {
     "stride_speed": r"stride speed ($\sqrt{gL}$)",
     "time_gain": r"time gain ($\sqrt{L/g}$)",
 }
+#: gid of the full-horizon line of :func:`plot_horizon_sweep` (drawn on top of the others).
+FULL_HORIZON = "full-horizon"
+#: Columns that happen at the step-to-step transition (footfall), not at mid-stance.
+TRANSITION_COLUMNS = ("pushoff_impulse", "pushoff_work", "collision_work")
+#: x-axis labels of the two ways to lay out steps.
+X_LABELS = {"i": "step $i$", "time": r"time $t$ ($\sqrt{L/g}$)"}
+#: Colours of the control strategies (kept apart from the terrain colours of plotting.colors).
+STRATEGY_COLORS = {"min-work": "k", "reactive": "tab:olive", "tight": "tab:cyan", "none": "0.6"}
 #: Horizon colours, light (short) to dark (long): the upper 70 % of matplotlib's Blues.
 HORIZON_CMAP = ListedColormap(plt.cm.Blues(np.linspace(0.3, 1.0, 256)), name="horizons")
 
 
-def _per_step(ax, plan, column, **style):
-    """One plan's column against step index i, dots joined by lines; marks i = 0 once."""
+def strategy_color(plan):
+    """The colour of a plan's strategy; receding horizons in :data:`HORIZON_CMAP` (darker = longer).
+
+    Examples
+    --------
+    >>> from walklib import plan
+    >>> strategy_color(plan("U"))
+    'k'
+    """
+    if plan.horizon is not None:
+        return HORIZON_CMAP(min(1.0, max(0.6, plan.horizon / 14)))
+    return STRATEGY_COLORS.get(plan.strategy, "0.3")
+
+
+def step_positions(plan, column, x="i"):
+    """Where a plan's per-step ``column`` is drawn along the x axis.
+
+    ``x="i"``: the step index. ``x="time"``: the instant the quantity happens
+    (sqrt(L/g), 0 at the mid-stance of i = 0): the footfall for
+    :data:`TRANSITION_COLUMNS`, the mid-stance that ends the step otherwise.
+
+    Examples
+    --------
+    >>> from walklib import plan
+    >>> p = plan("U")
+    >>> bool((step_positions(p, "pushoff_work", "time") < step_positions(p, "midstance_speed", "time")).all())
+    True
+    """
+    if x == "i":
+        return plan.steps.i.to_numpy()
+    if x == "time":
+        return footfall_times(plan) if column in TRANSITION_COLUMNS else midstance_times(plan)
+    raise ValueError(f"x must be 'i' (step index) or 'time', got {x!r}.")
+
+
+def _per_step(ax, plan, column, x="i", **style):
+    """One plan's column against step index i (or time), dots joined by lines; marks i = 0 once."""
     style = {"marker": "o", "markersize": 3, **style}
-    (line,) = ax.plot(plan.steps.i, plan.steps[column], **style)
+    (line,) = ax.plot(step_positions(plan, column, x), plan.steps[column], **style)
     mark_first_uneven(ax)
-    ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # steps are whole numbers
+    if x == "i":
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # steps are whole numbers
     ax.set_ylabel(LABELS.get(column, column))
     return line
 
@@ -65,8 +113,8 @@ def plot_terrain(terrain, ax=None, **style):
     return ax
 
 
-def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None, **style):
-    """Stacked panels of per-step quantities of a plan against step i (like the paper's Fig. 2).
+def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None, x="i", **style):
+    """Stacked panels of per-step quantities of a plan against step i or time (the paper's Fig. 2D).
 
     Parameters
     ----------
@@ -75,6 +123,8 @@ def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=
         Columns of ``plan.steps``, one panel each, top to bottom.
     axes : sequence of Axes, optional
         One per column; pass the returned axes again to overlay another plan.
+    x : {"i", "time"}
+        Step index, or time (see :func:`step_positions`).
     **style
         Passed to ``Axes.plot`` (for example ``label``, ``color``).
 
@@ -93,13 +143,16 @@ def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=
         _, axes = plt.subplots(len(what), 1, sharex=True, figsize=(6, 1.8 * len(what) + 0.6), squeeze=False)
     axes = np.ravel(axes)
     for ax, column in zip(axes, what):
-        _per_step(ax, plan, column, **style)
-    axes[-1].set_xlabel("step $i$")
+        _per_step(ax, plan, column, x=x, **style)
+    axes[-1].set_xlabel(X_LABELS[x])
     return axes
 
 
-def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None):
+def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None, x="i"):
     """Several plans overlaid on the same panels, labelled with strategy (or horizon) and work change.
+
+    With ``x="time"`` this is the paper's Fig. 2D: speed, time gain and push-off
+    work against time.
 
     Examples
     --------
@@ -110,7 +163,8 @@ def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work")
     """
     for p in plans:
         name = p.strategy if p.horizon is None else f"horizon m={p.horizon}"
-        axes = plot_plan(p, what, axes, label=f"{name} ({p.work_change_percent:+.1f}% work)")
+        axes = plot_plan(p, what, axes, x=x, color=strategy_color(p),
+                         label=f"{name} ({p.work_change_percent:+.1f}% work)")
     axes[0].legend(fontsize="small")
     return axes
 
@@ -180,7 +234,7 @@ def _vs_horizon(ax, table, column, reference=None, reference_label=None):
     ax.set_xlabel("horizon $m$ (steps)")
 
 
-def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed", axes=None):
+def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed", axes=None, x="i"):
     """The paper's Fig. 4: finite-horizon plans compared with the full horizon.
 
     Parameters
@@ -190,11 +244,14 @@ def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed"
     plans : dict, optional
         ``{m: Plan, "full": Plan}`` from ``horizon_sweep(..., return_plans=True)``.
         With plans, panels A and B show speed and push-off work per step for
-        each horizon (light to dark) and the full horizon (gray).
+        each horizon (light to dark) and the full horizon (thick gray, drawn last
+        and on top, so it stays visible).
     horizons : sequence of int, optional
         Which horizons to draw in panels A and B; default all in ``plans``.
     speed : str
         The speed column of panel A.
+    x : {"i", "time"}
+        Panels A and B against step index or time (the paper plots time).
 
     Returns
     -------
@@ -219,11 +276,12 @@ def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed"
         horizons = sorted(m for m in plans if m != "full") if horizons is None else list(horizons)
         norm = Normalize(min(horizons), max(horizons))
         for column, ax in zip((speed, "pushoff_work"), axes[:2]):
-            if full is not None:
-                _per_step(ax, full, column, color="0.6", linewidth=3, label="full horizon")
             for m in horizons:
-                _per_step(ax, plans[m], column, color=HORIZON_CMAP(norm(m)), label=f"$m$ = {m}")
-            ax.set_xlabel("step $i$")
+                _per_step(ax, plans[m], column, x=x, color=HORIZON_CMAP(norm(m)), label=f"$m$ = {m}")
+            if full is not None:  # last and above the finite horizons, as in the paper
+                _per_step(ax, full, column, x=x, color="0.55", linewidth=3, alpha=0.75, markersize=4,
+                          zorder=5, label="full horizon", gid=FULL_HORIZON)
+            ax.set_xlabel(X_LABELS[x])
         axes[0].figure.colorbar(ScalarMappable(norm, HORIZON_CMAP), ax=list(axes[:2]), label="horizon $m$")
     ref = None if full is None else full.total_work / len(full.steps)
     _vs_horizon(axes[-2], table, "work_per_step", ref, "full horizon")
