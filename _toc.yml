@@ -7,6 +7,7 @@ parts:
     chapters:
       - file: book/step_to_step
       - file: book/optimal_plans
+      - file: book/seven_terrains
       - file: book/finite_horizons
   - caption: The human data
     numbered: true

@@ -72,7 +72,7 @@ def test_fig_1c_blocks_are_chained_left_to_right_and_the_target_is_a_plan():
     boxes = {patch.get_gid(): patch for patch in ax.patches if patch.get_gid()}
     assert list(boxes) == [gid for gid, _ in BLOCKS]
     texts = " ".join(t.get_text() for t in ax.texts)
-    for word in ("terrain", "planner", "target momentum", "controller", "time expectation"):
+    for word in ("terrain", "planner", "target", "momentum", "controller", "time expectation"):
         assert word in texts
     arrows = {a.get_gid(): a for a in ax.texts if a.get_gid() and a.get_gid().startswith("arrow-")}
     names = [gid[4:] for gid, _ in BLOCKS]

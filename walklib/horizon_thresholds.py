@@ -113,7 +113,7 @@ def threshold_table(corr: pd.DataFrame, decay: Persistence | None = None,
     Returns
     -------
     pandas.DataFrame
-        One row per threshold: ``criterion`` ("rho >= x" or "energy < y %"), ``threshold``,
+        One row per threshold: ``criterion`` ("rho >= x" or "energy of dv < y %"), ``threshold``,
         ``steps`` (the shortest horizon on every terrain, or the steps until the perturbation's
         energy fraction ``carry**(2n)`` is below the threshold).
 
@@ -126,7 +126,7 @@ def threshold_table(corr: pd.DataFrame, decay: Persistence | None = None,
     decay = decay or persistence()
     rows = [{"criterion": f"rho >= {r:g}", "threshold": r, "steps": shortest_horizon(corr, r)}
             for r in rho_thresholds]
-    rows += [{"criterion": f"energy < {100 * e:g} %", "threshold": e,
+    rows += [{"criterion": f"energy of dv < {100 * e:g} %", "threshold": e,
               "steps": decay.steps_until_energy_below(e)} for e in energy_thresholds]
     table = pd.DataFrame(rows)
     table["steps"] = table["steps"].astype("Int64")

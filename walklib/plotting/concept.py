@@ -81,7 +81,7 @@ def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=N
     last = len(terrain) - 1 if show[1] is None else int(np.flatnonzero(i == show[1])[0])
     x = footfall_positions(terrain, walker)
     half = walker.step_length / 2
-    ax = axes_or_new(ax, figsize=(9, 2.6))
+    ax = axes_or_new(ax, figsize=(8.8, 2.6))
     # ground: one level tread per footfall, from midway to the previous foot to midway to the next
     feet = x[first:last + 1]
     edges = np.concatenate([[feet[0] - half], (feet[:-1] + feet[1:]) / 2, [feet[-1] + half]])
@@ -103,21 +103,21 @@ def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=N
         ax.plot([head[0], x[k]], [head[1], heights[k]], color=HORIZON_COLOR, linewidth=0.6, alpha=0.6,
                 gid="sight")
     # brackets above the walker: the finite horizon (m footfalls), the full horizon (all the rest)
-    top = head[1] + 0.35
+    top = head[1] + 0.4
     for gid, ks, y, color, text in (
             ("finite-horizon", seen, top, HORIZON_COLOR, f"finite horizon: $m$ = {horizon} steps"),
-            ("full-horizon", np.arange(k0 + 1, last + 1), top + 0.45, "0.35",
+            ("full-horizon", np.arange(k0 + 1, last + 1), top + 0.6, "0.35",
              "full horizon: every remaining step")):
         xs = x[ks]
         ax.plot(xs, np.full(xs.size, y), color=color, linewidth=1.5, marker="|", markersize=8, gid=gid)
-        ax.text(xs.mean(), y + 0.08, text, ha="center", va="bottom", color=color, fontsize="small")
+        ax.text(xs.mean(), y + 0.08, text, ha="center", va="bottom", color=color, fontsize="medium")
     # the first uneven footfall
     k_zero = int(np.flatnonzero(i == 0)[0])
     ax.annotate("$i = 0$", (x[k_zero], heights[k_zero]), xytext=(0, -14), textcoords="offset points",
-                ha="center", fontsize="small")
+                ha="center", fontsize="medium")
     ax.set_aspect("equal")
     ax.set_xlim(edges[0] - 0.2, edges[-1] + 0.2)
-    ax.set_ylim(heights.min() - 0.3, top + 0.85)
+    ax.set_ylim(heights.min() - 0.3, top + 1.05)
     ax.set(xlabel="forward position ($L$)", ylabel="height ($L$)")
     return ax
 
@@ -143,7 +143,7 @@ def plot_trajectories(plans, labels=None, axes=None):
     if len({p.terrain.heights for p in plans}) != 1:
         raise ValueError("plot_trajectories compares plans on one terrain; these plans differ in terrain.")
     if axes is None:
-        _, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 3.6), height_ratios=(1, 2.2),
+        _, axes = plt.subplots(2, 1, sharex=True, figsize=(8.8, 3.6), height_ratios=(1, 2.2),
                                layout="constrained")
     terrain_ax, speed_ax = axes
     terrain = plans[0].terrain
@@ -168,11 +168,11 @@ def plot_trajectories(plans, labels=None, axes=None):
 
 #: The blocks of Fig. 1C, left to right: gid, text.
 BLOCKS = (
-    ("box-terrain", "terrain ahead\n(vision: $b_i$ of\nthe next $m$ steps)"),
-    ("box-planner", "planner\nmin. work, subject\nto nominal time"),
-    ("box-target", "target momentum\n(speeds $v_i$ of\nupcoming steps)"),
-    ("box-controller", "walking\ncontroller\n(push-off $u_i$)"),
-    ("box-body", "body\n(pendulum and\ncollisions)"),
+    ("box-terrain", "terrain ahead\n$b_i$ of the\nnext $m$ steps"),
+    ("box-planner", "planner\nleast work,\nnominal time"),
+    ("box-target", "target\nmomentum\n$v_i$ ahead"),
+    ("box-controller", "walking\ncontroller\npush-off $u_i$"),
+    ("box-body", "body\npendulum,\ncollisions"),
 )
 
 
@@ -192,8 +192,8 @@ def plot_planner_diagram(target_plan, ax=None):
         annotations with gids ``arrow-<from>-<to>``; the target speeds are the line with gid
         ``"target"`` of an inset axes, ``ax.child_axes[0]``.
     """
-    ax = axes_or_new(ax, figsize=(9, 2.3))
-    width, height, gap = 1.55, 1.2, 0.45
+    ax = axes_or_new(ax, figsize=(8.8, 2.3))
+    width, height, gap = 1.7, 1.5, 0.45
     centres = {}
     for k, (gid, text) in enumerate(BLOCKS):
         x0 = k * (width + gap)
@@ -203,7 +203,7 @@ def plot_planner_diagram(target_plan, ax=None):
         ax.add_patch(box)
         centres[gid] = (x0 + width / 2, height / 2)
         text_y = 0.7 if gid == "box-target" else 0.5
-        ax.text(x0 + width / 2, text_y * height, text, ha="center", va="center", fontsize="small")
+        ax.text(x0 + width / 2, text_y * height, text, ha="center", va="center", fontsize="medium")
     names = [gid for gid, _ in BLOCKS]
     for a, b in zip(names, names[1:]):
         (xa, ya), (xb, yb) = centres[a], centres[b]
@@ -213,21 +213,21 @@ def plot_planner_diagram(target_plan, ax=None):
     px, _ = centres["box-planner"]
     ax.annotate("", xy=(px, height), xytext=(px, height + 0.45),
                 arrowprops=dict(arrowstyle="-|>", color="0.2"), gid="arrow-time-planner")
-    ax.text(px, height + 0.5, "time expectation", ha="center", va="bottom", fontsize="small")
+    ax.text(px, height + 0.5, "time expectation", ha="center", va="bottom", fontsize="medium")
     cx, _ = centres["box-controller"]
     bx, _ = centres["box-body"]
     ax.annotate("", xy=(cx, 0), xytext=(bx, 0), gid="arrow-body-controller",
                 arrowprops=dict(arrowstyle="-|>", color="0.2", connectionstyle="bar,fraction=-0.25"))
-    ax.text((cx + bx) / 2, -0.5, "body state and speed", ha="center", va="top", fontsize="small")
+    ax.text((cx + bx) / 2, -0.5, "body state and speed", ha="center", va="top", fontsize="medium")
     # the target momentum: the plan's mid-stance speeds, as a sparkline inside its box
     tx = names.index("box-target") * (width + gap)
-    inset = ax.inset_axes((tx + 0.12, 0.06, width - 0.24, 0.3), transform=ax.transData)
+    inset = ax.inset_axes((tx + 0.12, 0.06, width - 0.24, 0.36), transform=ax.transData)
     inset.plot(target_plan.steps.i, target_plan.steps.midstance_speed, color=terrain_color(
         target_plan.terrain_name), linewidth=1, marker="o", markersize=1.5, gid="target")
     inset.axhline(target_plan.walker.midstance_speed, color="0.6", linewidth=0.6)
     inset.set_axis_off()
     ax.set_xlim(-0.1, len(BLOCKS) * (width + gap) - gap + 0.1)
-    ax.set_ylim(-0.85, height + 0.85)
+    ax.set_ylim(-0.95, height + 0.95)
     ax.set_aspect("equal")
     ax.set_axis_off()
     return ax
@@ -252,7 +252,7 @@ def plot_concept(terrain="P", strategies=("min-work", "reactive", "tight"), hori
     terrain = Terrain.named(terrain) if isinstance(terrain, str) else terrain
     plans = [plan(terrain, strategy=s) for s in strategies]
     plans.append(plan(terrain, strategy="horizon", horizon=horizon))
-    fig = plt.figure(figsize=(9, 8.6), layout="constrained")
+    fig = plt.figure(figsize=(8.8, 8.6), layout="constrained")
     top, middle, bottom = fig.subfigures(3, 1, height_ratios=(2.6, 3.4, 2.4))
     a = top.subplots()
     plot_horizon_view(terrain, plans[0].walker, horizon=horizon, ax=a)

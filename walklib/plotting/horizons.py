@@ -45,7 +45,7 @@ def plot_horizon_terrains(sweeps, rho_threshold=0.9, axes=None):
     ['U']
     """
     if axes is None:
-        _, axes = plt.subplots(1, 2, figsize=(9, 3.4), layout="constrained")
+        _, axes = plt.subplots(1, 2, figsize=(8.8, 3.4), layout="constrained")
     corr_ax, work_ax = axes
     for name in sweeps.corr.index:
         style = dict(color=terrain_color(name), marker="o", markersize=3, linewidth=1.2, label=name)

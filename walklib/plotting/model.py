@@ -268,7 +268,7 @@ def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed"
     """
     n_panels = 2 if plans is None else 4
     if axes is None:
-        _, axes = plt.subplots(n_panels // 2, 2, figsize=(9, 3.2 * n_panels // 2), squeeze=False,
+        _, axes = plt.subplots(n_panels // 2, 2, figsize=(8.8, 3.2 * n_panels // 2), squeeze=False,
                                constrained_layout=True)
     axes = np.ravel(axes)
     full = None if plans is None else plans.get("full")

@@ -73,6 +73,7 @@ def plot_constraint_sparsity(window, ax=None, markersize=3):
         labels.append("total time")
     for k, label in enumerate(labels):
         ax.annotate(label, (pattern.shape[1] - 0.5, n_rows - len(labels) + k), xytext=(4, 0),
-                    textcoords="offset points", va="center", fontsize="small", annotation_clip=False)
+                    textcoords="offset points", va="bottom" if k < len(labels) - 1 else "top",
+                    fontsize="small", annotation_clip=False)
     ax.set_title(f"{int(pattern.sum())} nonzeros of {pattern.size}", fontsize="medium")
     return ax

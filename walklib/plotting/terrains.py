@@ -153,8 +153,8 @@ def prediction_limits(plans, margin: float = 0.02):
             (speeds.min() - margin, speeds.max() + margin))
 
 
-def plot_terrain_predictions(plans, ncols=2, xlim=None, ylim=None, strip_ylim=None, width=9.0,
-                             panel_height=2.3):
+def plot_terrain_predictions(plans, ncols=2, xlim=None, ylim=None, strip_ylim=None, width=8.8,
+                             panel_height=2.6):
     """A grid of Fig. 3 panels, each a speed panel over its terrain strip, on shared axes.
 
     Parameters
@@ -233,7 +233,7 @@ def plot_parameter_study(study, axes=None):
     2
     """
     if axes is None:
-        _, axes = plt.subplots(1, 2, figsize=(9, 3.8), layout="constrained")
+        _, axes = plt.subplots(1, 2, figsize=(8.8, 3.8), layout="constrained")
     raw_ax, scaled_ax = axes
     table = study.conditions
     base = np.asarray(TERRAIN_COLORS.get(study.plans[0].terrain_name, (0.2, 0.2, 0.2)))
