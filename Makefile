@@ -1,6 +1,7 @@
 # The two commands (see README.md):
 #   make book   sets up .venv and builds the book into _build/html (every notebook executed)
 #   make test   sets up .venv and runs the unit tests plus nbval on every notebook
+# Course assignments (assignments/README.md): make assignments, make grade, make demo-submissions
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -16,7 +17,7 @@ export WALKLIB_DATA_DIR := $(abspath $(WALKLIB_DATA_DIR))
 endif
 export MPLBACKEND ?= Agg
 
-.PHONY: book test bench clean
+.PHONY: book test bench clean assignments grade demo-submissions
 
 $(STAMP): requirements.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -37,3 +38,23 @@ bench: $(STAMP)
 
 clean:
 	rm -rf _build $(VENV)
+
+# nbgrader runs in the course folder (it reads nbgrader_config.py there), with the venv's bin
+# on PATH because it calls `alembic` from PATH.
+COURSE   := assignments
+NBGRADER := cd $(COURSE) && PATH="$(abspath $(BIN)):$$PATH" $(abspath $(BIN))/nbgrader
+
+assignments: $(STAMP)
+	$(NBGRADER) generate_assignment --force "*"
+
+grade: assignments
+	@ls -d $(COURSE)/submitted/*/* >/dev/null 2>&1 || { echo "make grade: no submissions in \
+	$(COURSE)/submitted/<student>/<assignment>/; collect them first (see $(COURSE)/README.md), \
+	or make demo-submissions for a demo" >&2; exit 2; }
+	$(NBGRADER) autograde "*"
+	$(NBGRADER) export
+	$(NBGRADER) generate_feedback --force "*"
+	@echo "Grades in $(COURSE)/grades.csv, feedback in $(COURSE)/feedback/"
+
+demo-submissions: assignments
+	cd $(COURSE) && $(abspath $(BIN))/python demo_submissions.py
