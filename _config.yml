@@ -4,7 +4,8 @@ author: The Walking on Uneven Terrain authors
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, .pytest_cache, .hypothesis, "**.ipynb_checkpoints", README.md, benchmarks, tests, walklib, .ci, assignments]
+exclude_patterns: [_build, .venv, .pytest_cache, .hypothesis, "**.ipynb_checkpoints", README.md,
+                   benchmarks, tests, walklib, .ci, assignments, "book/_ext"]
 
 execute:
   # Every notebook runs at every build; an error in any cell fails the build.
