@@ -102,3 +102,14 @@ def test_progress_bar(capsys):
 def test_seed_is_reproducible():
     a, b = (reproduce.reproduce(progress=False, n_shuffles=30, seed=5)["log_likelihood_ratio"] for _ in range(2))
     assert a == b
+
+
+def test_discrepancies_list_measured_next_to_printed(result):
+    table = reproduce.discrepancies(result)
+    assert list(table.columns) == ["quantity", "walklib", "paper", "where"]
+    assert (table.walklib != table.paper).all()
+    rows = dict(zip(table.quantity, table.walklib))
+    assert rows["correlation P-value, UD"] == f"{result['model_human']['UD']['p']:.2e}"
+    assert rows["peak horizon of C1"] == str(result["horizon_peak"]["C1"])
+    assert rows["largest fluctuation, n3"] == f"{abs(result['max_fluctuation_percent']['control3']['value']):.2f} %"
+    assert table["where"].str.match(r"(Results|Fig\. )").all()   # each says where the paper prints it

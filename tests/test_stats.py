@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy import stats as st
 
 from walklib import stats
 from walklib.datasets import CONTROLS, TERRAINS, human_matrix, load_published_model
@@ -363,6 +364,25 @@ def test_shuffling_model_is_shuffling_human():
     scaled = scale_to_model(speeds, model)
     order = np.random.default_rng(0).permutation(len(model))
     assert math.isclose(log_likelihood(scaled, model[order]), log_likelihood(scaled[np.argsort(order)], model))
+
+
+def test_t_density_likelihood_is_the_t_density_at_each_steps_statistic():
+    speeds, _ = human_matrix("U")
+    model = stats.model_speeds("U")
+    scaled = scale_to_model(speeds, model)
+    t = st.ttest_1samp(scaled - model[:, None], 0.0, axis=1).statistic
+    assert log_likelihood(scaled, model, kind="t-density") == pytest.approx(
+        st.t.logpdf(t, speeds.shape[1] - 1).sum())
+    with pytest.raises(ValueError, match="Unknown likelihood kind 'density'; use one of p-value, t-density"):
+        log_likelihood(scaled, model, kind="density")
+
+
+def test_t_density_ratio_tells_the_same_story(llr):
+    # A likelihood proper instead of the paper's P-value pseudo-likelihood: the model still beats
+    # the shuffles, by about as much (within the shuffles' sd under the paper's recipe).
+    for terrain in ("U", "C1"):
+        density = log_likelihood_ratio(terrain, n_shuffles=300, seed=4, progress=False, kind="t-density")
+        assert density.mean > 0 and abs(density.mean - llr[terrain].mean) < llr[terrain].sd
 
 
 def test_shuffles_are_seeded():

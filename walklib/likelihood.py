@@ -15,6 +15,14 @@ The recipe (Methods, "We also computed the log likelihood ratio ..."):
    steps does not depend on their order).
 5. ``LLR = log L(model) - log L(shuffle)`` for every shuffle, reported as mean +- sd;
    bits per step = LLR / ln 2 / number of steps; Bayes factor = exp(mean LLR).
+
+What "likelihood" means here. Step 2 uses a P-value, the probability of a t statistic at
+least as far from zero as the one observed, not a probability density of the data, so the
+sum of step 3 is a *P-value pseudo-likelihood* (``kind="p-value"``, the paper's recipe and
+the default). A likelihood in the usual sense uses the density of the t statistic instead,
+``log f(t)`` with ``S - 1`` degrees of freedom (``kind="t-density"``); both fall as ``|t|``
+grows. Neither is the likelihood of a full probabilistic model of the speeds: the steps
+are treated as independent, and they are not (:mod:`walklib.residuals`).
 """
 from __future__ import annotations
 
@@ -27,9 +35,11 @@ from scipy import stats as st
 
 from .datasets import human_matrix
 
-__all__ = ["SEED", "LikelihoodRatio", "scale_to_model", "log_likelihood", "log_likelihood_ratio"]
+__all__ = ["SEED", "KINDS", "LikelihoodRatio", "scale_to_model", "log_likelihood",
+           "log_likelihood_ratio"]
 
 SEED = 20230214  # default seed of the shuffles (any fixed value; the paper's is unknown)
+KINDS = ("p-value", "t-density")  # the per-step likelihood: the paper's P-value, or a t density
 _CHUNK = 100  # shuffles evaluated per vectorized t-test (and per progress-bar update)
 
 
@@ -111,8 +121,8 @@ def scale_to_model(speeds, model) -> np.ndarray:
     return out
 
 
-def log_likelihood(scaled, model) -> np.ndarray:
-    """Sum over steps of log p, p from a one-sample t-test of ``scaled - model`` per step.
+def log_likelihood(scaled, model, kind: str = "p-value") -> np.ndarray:
+    """Sum over steps of the log-likelihood of one step, from a t-test of ``scaled - model``.
 
     Parameters
     ----------
@@ -120,6 +130,11 @@ def log_likelihood(scaled, model) -> np.ndarray:
         Steps x subjects, from :func:`scale_to_model`.
     model : array_like
         Model speeds, shape (steps,) or (k, steps) for k models at once.
+    kind : {"p-value", "t-density"}
+        ``"p-value"`` (the paper's): log of the two-sided P-value of a one-sample t-test
+        of the subjects' ``scaled - model`` at each step, a pseudo-likelihood.
+        ``"t-density"``: log of the Student-t density (``S - 1`` degrees of freedom) at
+        that test's t statistic.
 
     Returns
     -------
@@ -129,16 +144,23 @@ def log_likelihood(scaled, model) -> np.ndarray:
     Examples
     --------
     >>> s = np.array([[1.0, 1.2, 0.8], [2.0, 2.1, 1.9]])
-    >>> float(log_likelihood(s, np.array([1.0, 2.0])))
+    >>> float(log_likelihood(s, np.array([1.0, 2.0])))             # t = 0: p = 1
     0.0
+    >>> round(float(log_likelihood(s, np.array([1.0, 2.0]), kind="t-density")), 3)
+    -2.079
     """
+    if kind not in KINDS:
+        raise ValueError(f"Unknown likelihood kind {kind!r}; use one of {', '.join(KINDS)}.")
     scaled, model = np.asarray(scaled, float), np.asarray(model, float)
-    p = st.ttest_1samp(scaled - model[..., None], 0.0, axis=-1).pvalue
-    return np.log(p).sum(axis=-1)
+    test = st.ttest_1samp(scaled - model[..., None], 0.0, axis=-1)
+    if kind == "t-density":
+        return st.t.logpdf(test.statistic, scaled.shape[-1] - 1).sum(axis=-1)
+    return np.log(test.pvalue).sum(axis=-1)
 
 
 def log_likelihood_ratio(terrain: str, model=None, n_shuffles: int = 1000, seed=SEED,
-                         progress: bool | None = None, refit: bool = False) -> LikelihoodRatio:
+                         progress: bool | None = None, refit: bool = False,
+                         kind: str = "p-value") -> LikelihoodRatio:
     """Log-likelihood ratio of the model against ``n_shuffles`` step-shuffled models.
 
     Parameters
@@ -155,7 +177,9 @@ def log_likelihood_ratio(terrain: str, model=None, n_shuffles: int = 1000, seed=
         tqdm bar over the shuffles; default only when stderr is a terminal.
     refit : bool
         Re-fit the human scaling (step 1) to every shuffled model. False (default)
-        reproduces the paper; True gives about 2.5 times larger ratios (U 88 +- 42).
+        reproduces the paper; True gives U 88 +- 42, 2.7 times the paper's 33 +- 14.
+    kind : {"p-value", "t-density"}
+        The per-step likelihood (:func:`log_likelihood`); the paper's is ``"p-value"``.
 
     Returns
     -------
@@ -174,14 +198,14 @@ def log_likelihood_ratio(terrain: str, model=None, n_shuffles: int = 1000, seed=
     speeds, _ = human_matrix(terrain)
     model = model_speeds(terrain) if model is None else np.asarray(model, float)
     scaled = scale_to_model(speeds, model)
-    own = float(log_likelihood(scaled, model))
+    own = float(log_likelihood(scaled, model, kind))
     rng = np.random.default_rng(seed)
     shuffled = np.array([rng.permutation(model) for _ in range(n_shuffles)]).reshape(-1, len(model))
     nulls = []
     for start in _bar(range(0, n_shuffles, _CHUNK), progress, n_shuffles, f"shuffles {terrain}"):
         chunk = shuffled[start:start + _CHUNK]
-        nulls.append([float(log_likelihood(scale_to_model(speeds, m), m)) for m in chunk] if refit
-                     else log_likelihood(scaled, chunk))
+        nulls.append([float(log_likelihood(scale_to_model(speeds, m), m, kind)) for m in chunk]
+                     if refit else log_likelihood(scaled, chunk, kind))
     return LikelihoodRatio(terrain, own, own - np.concatenate(nulls), len(model))
 
 

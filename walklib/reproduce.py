@@ -9,13 +9,14 @@ from __future__ import annotations
 import sys
 
 import numpy as np
+import pandas as pd
 
 from . import stats
 from .datasets import CONTROLS, TERRAINS
 from .likelihood import SEED, log_likelihood_ratio
 from .plan import plan
 
-__all__ = ["reproduce", "format_report", "PAPER", "FIG7_ORDER"]
+__all__ = ["reproduce", "format_report", "discrepancies", "PAPER", "FIG7_ORDER"]
 
 FIG7_ORDER = ("U", "D", "P", "UD", "D&UD", "C1", "C2")  # the paper's order of terrains (Figs 7-8)
 CONDITIONS = TERRAINS + CONTROLS
@@ -82,6 +83,8 @@ def _walking() -> dict:
         "trial_speed_cv_percent": {c: _mean_sd(stats.trial_speed_cv(c)) for c in CONDITIONS},
         "control_variability_mps": _mean_sd(np.concatenate([variability[c] for c in CONTROLS])),
         "control_variability_cv_percent": float(np.concatenate(cv).mean()),
+        "speed_vs_control": _tests(stats.compare_with_control(
+            {t: speed[t] for t in TERRAINS}, {t: speed[control[t]] for t in TERRAINS})),
         "variability_vs_control": _tests(stats.compare_with_control(
             {t: variability[t] for t in TERRAINS}, {t: variability[control[t]] for t in TERRAINS})),
         "subject_max_fluctuation_vs_control": _tests(stats.compare_with_control(
@@ -254,3 +257,70 @@ def format_report(result: dict) -> str:
     s = result["settings"]
     out += ["", f"({s['n_shuffles']} shuffles, seed {s['seed']})"]
     return "\n".join(out)
+
+
+def discrepancies(result: dict) -> pd.DataFrame:
+    """The paper's numbers that walklib does not reproduce, measured next to printed.
+
+    The expected failures (``xfail(strict=True)``) of ``tests/test_stats.py`` and
+    ``tests/test_walkstats.py``: numbers or claims of the paper that the method it
+    describes does not give at its printed precision (one row per number; the three
+    sets of an ANOVA share a row).
+
+    Parameters
+    ----------
+    result : dict
+        From :func:`reproduce`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``quantity``, ``walklib`` and ``paper`` (text, at the paper's precision
+        or one digit more) and ``where`` (the paper's section or figure).
+
+    Examples
+    --------
+    >>> table = discrepancies(reproduce(progress=False, n_shuffles=20))
+    >>> table.loc[table.quantity == "peak horizon of C1", ["walklib", "paper"]].values.tolist()
+    [['full', '5-8']]
+    """
+    P, W = PAPER, result["walking"]
+    fluct, pre = result["max_fluctuation_percent"], result["mean_fluctuation_percent"]
+    up = [pre[t]["-1"] for t in ("U", "UD", "P", "C1", "C2")]
+    down = np.mean([pre[t]["-1"] for t in ("D", "D&UD")])
+    pct = result["horizon_mean_percent_of_full"]
+
+    def sets(values, digits=3):
+        return ", ".join(f"{values[s]:.{digits}g}" if values[s] < 1e-3 else f"{values[s]:.{digits}f}"
+                         for s in "123")
+
+    rows = [(f"correlation P-value, {t}", f"{result['model_human'][t]['p']:.2e}", f"{P['p'][t]:.1e}",
+             "Results 3") for t in ("UD", "D&UD", "C2")]
+    rows += [
+        ("step of the largest fluctuation, n2", f"i = {fluct['control2']['step']}",
+         f"i = {P['max_fluctuation']['control2'][1]}", "Fig. 6C"),
+        ("largest fluctuation, n3", f"{abs(fluct['control3']['value']):.2f} %",
+         f"{P['max_fluctuation']['control3'][0]:.2f} %", "Results 2"),
+        ("speed-up at i = -1 before a first up-step", f"{min(up):.2f}-{max(up):.2f} %",
+         "3.74-5.70 %", "Results 2"),
+        ("slow-down at i = -1 before a first down-step", f"{down:.2f} %", "about -2.05 %",
+         "Results 2"),
+        ("repeated-measures ANOVA P, speed, sets 1-3", sets(W["anova_speed"]["rm"]),
+         ", ".join(str(P["anova_speed"][s]) for s in "123"), "Results 1"),
+        ("repeated-measures ANOVA P, duration, sets 1-3", sets(W["anova_duration"]["rm"]),
+         ", ".join(str(P["anova_duration"][s]) for s in "123"), "Results 1"),
+        ("one-way ANOVA P, set 1, speed and duration",
+         f"{W['anova_speed']['oneway']['1']:.3f}, {W['anova_duration']['oneway']['1']:.1e}",
+         f"{P['anova_speed']['1']}, {P['anova_duration']['1']}", "Results 1"),
+        ("overall speed, UD against n1, paired t-test (Bonferroni P)",
+         f"{W['speed_vs_control']['UD']['p_bonferroni']:.4f}", "none significant", "Fig. 6A"),
+        ("RMS speed variability of the controls", f"{W['control_variability_mps'][0]:.4f} m/s",
+         f"{P['control_variability'][0]} m/s", "Results"),
+        ("recovery of U against its control, paired P", f"{W['recovery_percent']['U']['p']:.4f}",
+         "< 0.007", "Results 2, Fig. 6E"),
+        ("peak horizon of C1", str(result["horizon_peak"]["C1"]), P["horizon_peak"]["C1"],
+         "Results 4"),
+        ("mean correlation at m = 6, 7, 8, % of full horizon",
+         ", ".join(f"{pct[str(m)]:.1f}" for m in (6, 7, 8)), "92-93", "Results 4"),
+    ]
+    return pd.DataFrame(rows, columns=["quantity", "walklib", "paper", "where"])

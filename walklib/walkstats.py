@@ -2,12 +2,14 @@
 
 Overall speed and segment duration (with ANOVAs within each experimental set), RMS speed
 variability, the maximum speed fluctuation, and the anticipatory and recovery
-fluctuations, with paired t-tests against the set's level control (Bonferroni-corrected).
-Re-exported by :mod:`walklib.stats`; its conventions (analysed window, units, subject
-pairing) apply here.
+fluctuations, with paired t-tests against the set's level control (Bonferroni-corrected)
+and one-sample t-tests against zero; :func:`fig6_panel` assembles each panel of the
+paper's Fig. 6 with its tests. Re-exported by :mod:`walklib.stats`; its conventions
+(analysed window, units, subject pairing) apply here.
 """
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 from scipy import stats as st
 from statsmodels.stats.anova import AnovaRM
@@ -16,13 +18,22 @@ from statsmodels.stats.multitest import multipletests
 from .datasets import CONTROLS, SET_OF, TERRAINS, load_human, load_trials
 from .terrain import PROFILES
 
-__all__ = ["CONTROL_OF", "N_UNEVEN", "speed_table", "overall_speed", "segment_duration",
-           "speed_variability", "trial_speed_cv", "mean_fluctuation", "max_fluctuation",
-           "subject_fluctuation", "anticipation_recovery", "compare_with_control", "anova_by_set"]
+__all__ = ["CONTROL_OF", "N_UNEVEN", "FIG6_ORDER", "FIG6_NAMES", "FIG6_PANELS", "speed_table",
+           "overall_speed", "segment_duration", "speed_variability", "trial_speed_cv",
+           "mean_fluctuation", "max_fluctuation", "subject_fluctuation", "anticipation_recovery",
+           "compare_with_control", "compare_with_zero", "anova_by_set", "fig6_panel"]
 
 CONTROL_OF = {t: CONTROLS[SET_OF[t] - 1] for t in TERRAINS}  # the level control of each set
 N_UNEVEN = {t: len(PROFILES[t]) for t in TERRAINS}  # uneven footfalls, i = 0 .. N_UNEVEN - 1
-
+#: Conditions in the order of the paper's Fig. 6 (caption of panel C: n1, U, D, UND, D&UD, n2, P,
+#: n3, C1, C2): each set's level control, then its terrains.
+FIG6_ORDER = ("control1", "U", "D", "UD", "D&UD", "control2", "P", "control3", "C1", "C2")
+#: The paper's names of the controls (Fig. 6A: "nominal n1, n2, n3"); terrains keep theirs.
+FIG6_NAMES = {"control1": "n1", "control2": "n2", "control3": "n3"}
+#: What each panel of Fig. 6 shows (its unit in brackets).
+FIG6_PANELS = {"A": "overall speed (m/s)", "B": "RMS speed variability (m/s)",
+               "C": "maximum speed fluctuation (%)", "D": "anticipatory fluctuation (%)",
+               "E": "recovery fluctuation (%)", "F": "inter-subject correlation"}
 
 
 def speed_table(terrain: str, source: str = "human", column: str = "speed_mps") -> pd.DataFrame:
@@ -212,6 +223,137 @@ def compare_with_control(values: dict, controls: dict) -> pd.DataFrame:
                          "t": test.statistic, "p": test.pvalue}
     table = pd.DataFrame.from_dict(rows, orient="index")
     table["p_bonferroni"] = multipletests(table.p, method="bonferroni")[1]
+    return table
+
+
+def compare_with_zero(values: dict) -> pd.DataFrame:
+    """One-sample t-tests of each condition's per-subject values against zero, Bonferroni-corrected.
+
+    Parameters
+    ----------
+    values : dict of str -> pandas.Series
+        Per-subject values of each condition (NaN dropped).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index condition; ``mean``, ``sd`` (across subjects, ddof 1), ``n``, ``t``, ``p``
+        (``scipy.stats.ttest_1samp``, two-sided) and ``p_bonferroni`` (``multipletests``,
+        over all rows: the family is the conditions given).
+
+    Examples
+    --------
+    >>> table = compare_with_zero({"a": pd.Series([1.0, 1.2, 0.9, 1.1]),
+    ...                            "b": pd.Series([-0.1, 0.1, 0.0, 0.05])})
+    >>> table.p_bonferroni.lt(0.05).to_dict()
+    {'a': True, 'b': False}
+    """
+    rows = {}
+    for name, x in values.items():
+        x = pd.Series(x, dtype=float).dropna()
+        test = st.ttest_1samp(x, 0.0)
+        rows[name] = {"mean": x.mean(), "sd": x.std(), "n": len(x), "t": test.statistic,
+                      "p": test.pvalue}
+    table = pd.DataFrame.from_dict(rows, orient="index")
+    table["p_bonferroni"] = multipletests(table.p, method="bonferroni")[1]
+    return table
+
+
+def _per_subject(panel: str, condition: str, n_uneven: int | None = None) -> pd.Series:
+    """The per-subject values of one panel of Fig. 6 (see :func:`fig6_panel`)."""
+    if panel == "A":
+        return overall_speed(condition)
+    if panel == "B":
+        return speed_variability(condition)
+    if panel == "C":
+        return subject_fluctuation(condition).abs().max()
+    if panel in "DE":
+        column = "anticipation" if panel == "D" else "recovery"
+        return anticipation_recovery(condition, n_uneven)[column]
+    from .stats import inter_subject_correlation
+    rho = inter_subject_correlation(condition)
+    return pd.Series(rho, index=pd.RangeIndex(1, len(rho) + 1, name="subject"))
+
+
+def fig6_panel(panel: str, alpha: float = 0.05) -> pd.DataFrame:
+    """One panel of the paper's Fig. 6 with its tests: what each bar, error bar and asterisk is.
+
+    Parameters
+    ----------
+    panel : {"A", "B", "C", "D", "E", "F"}
+        A overall speed (:func:`overall_speed`, m/s); B RMS speed variability
+        (:func:`speed_variability`, m/s); C maximum speed fluctuation (%); D anticipatory
+        and E recovery fluctuation (:func:`anticipation_recovery`, % of each subject's
+        mean speed); F inter-subject correlation (:func:`walklib.stats.inter_subject_correlation`).
+    alpha : float
+        Significance level of the asterisks (after the Bonferroni correction).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the conditions, in :data:`FIG6_ORDER` (A, B, C, F) or the seven terrains
+        (D, E, whose level-control value depends on the terrain's number of uneven steps).
+        Columns:
+
+        - ``value``: the bar, the mean across subjects. In C it is the paper's number
+          instead, the extreme of the across-subject mean trajectory
+          (:func:`max_fluctuation`, signed), with its step in ``step``.
+        - ``sd``: the error bar, s.d. across subjects (ddof 1); in C, of the subjects'
+          fluctuations at ``step``.
+        - ``n``: subjects.
+        - ``p_control``, ``p_control_bonferroni``: paired t-test of the terrain against its
+          set's level control (:func:`compare_with_control`, Bonferroni over the seven
+          terrains; NaN for the controls). In C the pairs are each subject's largest
+          ``|fluctuation|``, as in the paper's "maximum speed fluctuations were all greater".
+        - ``p_zero``, ``p_zero_bonferroni``: one-sample t-test against zero
+          (:func:`compare_with_zero`, Bonferroni over the rows), only where zero is the
+          null of the measure: D, E and F. NaN in A and B (positive by definition) and in
+          C (the step is chosen as the largest deviation, so a test against zero at that
+          step is biased: the level controls would pass it).
+        - ``control_value``, ``control_sd`` (D and E only): the level control's value on
+          the same steps, the other side of the paired test.
+        - ``marks``: ``"*"`` different from zero, ``"**"`` different from the control, both
+          separated by a space (the paper's convention), at ``alpha`` after correction.
+
+    Examples
+    --------
+    >>> table = fig6_panel("B")
+    >>> table.index[:3].tolist(), round(float(table.loc["control1", "value"]), 4)
+    (['control1', 'U', 'D'], 0.0296)
+    >>> marks = fig6_panel("D").marks            # anticipation; paper: all terrains but D&UD
+    >>> marks["U"], marks["D&UD"]
+    ('* **', '')
+    """
+    if panel not in FIG6_PANELS:
+        raise ValueError(f"Unknown Fig. 6 panel {panel!r}; use one of {', '.join(FIG6_PANELS)}.")
+    paired = panel in "DE"
+    rows = TERRAINS if paired else FIG6_ORDER
+    values = {c: _per_subject(panel, c, N_UNEVEN.get(c)) for c in rows}
+    table = pd.DataFrame({"value": {c: v.mean() for c, v in values.items()},
+                          "sd": {c: v.std() for c, v in values.items()},
+                          "n": {c: int(v.count()) for c, v in values.items()}}).loc[list(rows)]
+    if paired:
+        controls = {t: _per_subject(panel, CONTROL_OF[t], N_UNEVEN[t]) for t in TERRAINS}
+        table["control_value"] = [controls[t].mean() for t in TERRAINS]
+        table["control_sd"] = [controls[t].std() for t in TERRAINS]
+    else:
+        controls = {t: values[CONTROL_OF[t]] for t in TERRAINS}
+    if panel == "C":
+        for c in rows:
+            peak = max_fluctuation(c)
+            table.loc[c, ["value", "step"]] = peak["value"], peak["step"]
+            table.loc[c, "sd"] = subject_fluctuation(c).loc[peak["step"]].std()
+        table["step"] = table["step"].astype(int)
+    vs_control = compare_with_control({t: values[t] for t in TERRAINS}, controls)
+    table["p_control"] = vs_control.p
+    table["p_control_bonferroni"] = vs_control.p_bonferroni
+    table["p_zero"] = table["p_zero_bonferroni"] = np.nan
+    if panel in "DEF":
+        vs_zero = compare_with_zero(values)
+        table["p_zero"], table["p_zero_bonferroni"] = vs_zero.p, vs_zero.p_bonferroni
+    zero = table.p_zero_bonferroni.lt(alpha).map({True: "*", False: ""})
+    control = table.p_control_bonferroni.lt(alpha).map({True: "**", False: ""})
+    table["marks"] = (zero + " " + control).str.strip()
     return table
 
 
