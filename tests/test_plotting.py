@@ -324,3 +324,109 @@ def test_plot_horizon_correlations_draws_every_terrain_and_the_mean():
     np.testing.assert_allclose(u.get_ydata(), [-0.5, 0.5])
     np.testing.assert_allclose(mean.get_ydata(), mean_horizon_correlation(rhos).to_numpy())
     assert matplotlib.colors.to_rgb(u.get_color()) == pytest.approx(TERRAIN_COLORS["U"])
+
+
+# --- the human-data chapters: Fig. 5 colours and layout, Fig. 7 grids, scaled Fig. 8A, misses ----
+
+from walklib.lowpass import moving_average, spectrum  # noqa: E402
+from walklib.plotting import (LEVEL_COLOR, plot_fluctuation_scatters, plot_low_pass,  # noqa: E402
+                              plot_model_vs_human_terrains, plot_step_residuals, scaled_fluctuations,
+                              terrain_color)
+from walklib.residuals import step_residuals  # noqa: E402
+
+
+def _rgb(color):
+    return matplotlib.colors.to_rgb(color)
+
+
+def test_fig5_is_drawn_in_the_terrains_colour_and_wraps_within_nine_inches(human):
+    terrains = ["control1", "U", "D", "UD", "D&UD"]
+    axes = plot_human_terrains(human, terrains)
+    assert axes.shape == (2, 5) and axes[0, 0].figure.get_size_inches()[0] <= 9
+    for k, terrain in enumerate(terrains):
+        top, bottom = axes[:, k]
+        assert top.get_title() == ("Control (set 1)" if k == 0 else terrain)
+        assert _rgb(_data_lines(top)[0].get_color()) == pytest.approx(_rgb(terrain_color(terrain)))
+        (mean,) = _data_lines(bottom)
+        assert _rgb(mean.get_color()) == pytest.approx(_rgb(terrain_color(terrain)))
+        total, fluctuation = bottom.collections               # light, then darker (the paper's Fig. 5)
+        assert total.get_alpha() < fluctuation.get_alpha()
+    # the fourth terrain starts the second pair of rows, below the first
+    assert axes[0, 3].get_position().y0 < axes[1, 0].get_position().y0
+    hidden = [ax for ax in axes[0, 0].figure.axes if not ax.get_visible()]
+    assert len(hidden) == 2
+
+
+def test_fig7_grid_colours_each_terrain_and_leaves_the_control_without_rho(toy_pair):
+    model, speeds = toy_pair
+    corr = stats.Correlation(0.53, (0.40, 0.64), 1e-12, 6)
+    axes = plot_model_vs_human_terrains({"control1": np.full(3, 0.48), "U": model},
+                                        {"control1": (speeds, [-1, 0, 1]), "U": (speeds, [-1, 0, 1])},
+                                        correlations={"U": corr}, titles={"control1": "Control (n1)"})
+    assert axes.shape == (2, 2) and axes[0, 0].figure.get_size_inches()[0] <= 9
+    assert [ax.get_title() for ax in axes[0]] == ["Control (n1)", "U  ρ = 0.53 ± 0.12*"]
+    for k, name in enumerate(["control1", "U"]):
+        for ax in axes[:, k]:
+            assert _rgb(_not_zero(ax)[0].get_color()) == pytest.approx(_rgb(terrain_color(name)))
+    assert _rgb(terrain_color("control1")) == pytest.approx(_rgb(LEVEL_COLOR))
+
+
+def test_scaled_fluctuations_keep_each_subjects_correlation_with_the_model():
+    speeds, _ = human_matrix("C1")
+    model = stats.model_speeds("C1")
+    x, raw = demeaned_speeds(model, speeds)
+    x_scaled, scaled = scaled_fluctuations(model, speeds)
+    np.testing.assert_allclose(x_scaled, x)
+    np.testing.assert_allclose(scaled.std(axis=0), x.std())          # every subject at the model's s.d.
+    for k in range(speeds.shape[1]):
+        assert st.pearsonr(x, scaled[:, k]).statistic == pytest.approx(st.pearsonr(x, raw[:, k]).statistic)
+    # one common factor would leave the pooled rho as it is; per-subject factors need not
+    pooled = st.pearsonr(np.tile(x, speeds.shape[1]), scaled.T.ravel()).statistic
+    assert pooled > 0 and pooled != pytest.approx(stats.model_human_correlation("C1").rho, abs=1e-6)
+
+
+def test_fig8a_scaled_panels_draw_the_scaled_points_and_an_overlay():
+    terrains = ["U", "D", "P", "UD", "D&UD", "C1", "C2"]
+    model = {t: stats.model_speeds(t) for t in terrains}
+    human = {t: human_matrix(t) for t in terrains}
+    corr = {t: stats.model_human_correlation(t) for t in terrains}
+    axes = plot_fluctuation_scatters(model, human, corr)
+    assert axes[0].figure.get_size_inches()[0] <= 9
+    assert axes[7].get_title() == "all terrains" and not axes[8].get_visible()
+    for k, t in enumerate(terrains):
+        lines = [ln for ln in axes[k].lines if ln.get_gid() not in ("zero", "identity")]
+        assert len(lines) == human[t][0].shape[1] and axes[k].get_title() == f"{t}, ρ = {corr[t].rho:.2f}"
+        _, scaled = scaled_fluctuations(model[t], human[t][0])
+        np.testing.assert_allclose(np.column_stack([ln.get_ydata() for ln in lines]), scaled)
+        assert _rgb(lines[0].get_color()) == pytest.approx(_rgb(TERRAIN_COLORS[t]))
+        (identity,) = [ln for ln in axes[k].lines if ln.get_gid() == "identity"]
+        np.testing.assert_allclose(identity.get_xdata(), identity.get_ydata())
+    overlay = [ln for ln in axes[7].lines if ln.get_gid() not in ("zero", "identity")]
+    assert len(overlay) == sum(human[t][0].shape[1] for t in terrains)
+    axes[0].figure.canvas.draw()
+    shown = [any(t.get_visible() and t.get_text() for t in ax.get_xticklabels()) for ax in axes[:8]]
+    assert shown == [False] * 5 + [True] * 3        # C1 has nothing below it: it keeps its x axis
+
+
+def test_step_residuals_plot_draws_the_residuals_and_stars_the_significant_steps():
+    r = step_residuals("UD")
+    ax = plot_step_residuals(r, color=TERRAIN_COLORS["UD"], title="UD")
+    np.testing.assert_allclose([p.get_height() for p in ax.patches], r.residual)
+    human_line, model_line = _not_zero(ax)
+    np.testing.assert_allclose(human_line.get_ydata(), r.human)
+    np.testing.assert_allclose(model_line.get_ydata(), r.scaled_model)
+    starred = [t.get_position()[0] for t in ax.texts]
+    assert starred == r.index[r.p_bonferroni < 0.05].tolist() and 2 in starred
+
+
+def test_low_pass_plot_scales_the_model_to_the_human_and_draws_both_spectra():
+    r = step_residuals("C1")
+    top, bottom = plot_low_pass(r.human, r.model, r.index)
+    human_line, scaled, smooth = _not_zero(top)
+    np.testing.assert_allclose(human_line.get_ydata(), r.human)
+    assert np.std(scaled.get_ydata()) == pytest.approx(np.std(r.human))
+    np.testing.assert_allclose(smooth.get_ydata(), moving_average(scaled.get_ydata()))
+    for line, values in zip(bottom.lines, (r.human, r.model)):
+        f, share = spectrum(values)
+        np.testing.assert_allclose(line.get_xdata(), f)
+        np.testing.assert_allclose(line.get_ydata(), share)

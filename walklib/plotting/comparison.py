@@ -8,8 +8,9 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..lowpass import moving_average, spectrum
 from ._common import axes_or_new, mark_first_uneven
-from .colors import TERRAIN_COLORS
+from .colors import LEVEL_COLOR, TERRAIN_COLORS, terrain_color
 
 
 def demeaned_speeds(model, speeds):
@@ -66,7 +67,7 @@ def plot_model_vs_human(model, speeds, i=None, correlation=None, title=None, axe
     axes : pair of Axes, optional
         (top, bottom); default a new figure.
     color : color
-        Of the human mean and band.
+        Of the model, the human mean and its band (e.g. the terrain's colour).
 
     Returns
     -------
@@ -89,8 +90,8 @@ def plot_model_vs_human(model, speeds, i=None, correlation=None, title=None, axe
     if axes is None:
         _, axes = plt.subplots(2, 1, sharex=True, figsize=(4, 4), constrained_layout=True)
     top, bottom = axes
-    top.plot(i, model, color="tab:blue", marker="o", markersize=3, label="model")
-    top.axhline(model.mean(), color="tab:blue", linewidth=0.8, alpha=0.6)
+    top.plot(i, model, color=color, marker="o", markersize=3, label="model")
+    top.axhline(model.mean(), color=color, linewidth=0.8, alpha=0.6)
     mean, sd = speeds.mean(axis=1), fluctuation.std(axis=1, ddof=1)
     bottom.fill_between(i, mean - sd, mean + sd, color=color, alpha=0.25, linewidth=0, label="±1 s.d.")
     bottom.plot(i, mean, color=color, marker="o", markersize=3, label="human mean")
@@ -104,7 +105,93 @@ def plot_model_vs_human(model, speeds, i=None, correlation=None, title=None, axe
     return np.asarray(axes)
 
 
-def plot_fluctuation_scatter(model, speeds, ax=None, color="k", label=None):
+def plot_model_vs_human_terrains(model, human, correlations=None, terrains=None, titles=None,
+                                 axes=None):
+    """Several terrains of the paper's Fig. 7 side by side, model above human.
+
+    Parameters
+    ----------
+    model : dict of str -> array_like
+        Model stride speeds per footfall (sqrt(gL)) of each terrain.
+    human : dict of str -> (speeds, i)
+        Human speeds (steps x subjects, m/s) and step indices, as
+        :func:`walklib.datasets.human_matrix` returns them.
+    correlations : dict of str -> walklib.stats.Correlation, optional
+        Shown in each title; a terrain without one (the level Control, whose model is
+        constant) gets none.
+    terrains : sequence of str, optional
+        Which and in what order (default: the keys of ``model``).
+    titles : dict of str -> str, optional
+        Titles instead of the terrain names (e.g. ``{"control1": "Control (n1)"}``).
+    axes : array of Axes, optional
+        Shape ``(2, len(terrains))``.
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+        Shape ``(2, len(terrains))`` from :func:`plot_model_vs_human`, each terrain in its
+        colour (:func:`~walklib.plotting.terrain_color`; controls gray). A new figure is
+        ``2.8 n + 0.6`` in wide: three terrains fit in 9 in.
+
+    Examples
+    --------
+    >>> m = {"A": [0.47, 0.50, 0.46], "B": [0.48, 0.48, 0.48]}
+    >>> h = {"A": ([[1.4, 1.3], [1.5, 1.4], [1.3, 1.2]], [-1, 0, 1]),
+    ...      "B": ([[1.4, 1.3], [1.4, 1.3], [1.4, 1.3]], [-1, 0, 1])}
+    >>> plot_model_vs_human_terrains(m, h, titles={"B": "Control"})[0, 1].get_title()
+    'Control'
+    """
+    terrains = list(model) if terrains is None else list(terrains)
+    correlations, titles = correlations or {}, titles or {}
+    if axes is None:
+        _, axes = plt.subplots(2, len(terrains), figsize=(2.8 * len(terrains) + 0.6, 4.6),
+                               squeeze=False, constrained_layout=True)
+    axes = np.asarray(axes).reshape(2, len(terrains))
+    for k, name in enumerate(terrains):
+        speeds, i = human[name]
+        plot_model_vs_human(model[name], speeds, i, correlation=correlations.get(name),
+                            title=titles.get(name, name), axes=axes[:, k], color=terrain_color(name))
+        if k:
+            axes[0, k].set_ylabel("")
+            axes[1, k].set_ylabel("")
+    return axes
+
+
+def scaled_fluctuations(model, speeds):
+    """De-meaned model and human speeds, each subject scaled to the model's amplitude.
+
+    For display only (the paper's Fig. 8A, "de-meaned and scaled per subject for
+    visualization purposes"): subject ``s``'s fluctuations are multiplied by
+    ``sd(model) / sd(subject s)``, so every subject has the model's s.d. and both axes
+    are in the model's unit. Each subject's own correlation with the model is unchanged;
+    the correlation of all subjects' points pooled is not, because the factors differ
+    between subjects (the book's rho is computed from the unscaled fluctuations).
+
+    Parameters
+    ----------
+    model : array_like
+        Model speed per footfall, shape (steps,).
+    speeds : array_like
+        Human speeds, steps x subjects.
+
+    Returns
+    -------
+    model : numpy.ndarray
+        ``model - model.mean()``.
+    human : numpy.ndarray
+        Steps x subjects, in the unit of ``model``.
+
+    Examples
+    --------
+    >>> m, h = scaled_fluctuations([1.0, 2.0, 3.0], [[1.0, 10.0], [1.5, 14.0], [2.0, 12.0]])
+    >>> h.std(axis=0).round(6).tolist() == [round(float(m.std()), 6)] * 2
+    True
+    """
+    model, human = demeaned_speeds(model, speeds)
+    return model, human * (model.std() / human.std(axis=0))
+
+
+def plot_fluctuation_scatter(model, speeds, ax=None, color="k", label=None, scaled=False):
     """The paper's Fig. 8A for one terrain: de-meaned human speeds against de-meaned model speeds.
 
     Each subject is one thin line through its consecutive steps, with a dot per step;
@@ -120,6 +207,10 @@ def plot_fluctuation_scatter(model, speeds, ax=None, color="k", label=None):
     color : color
     label : str, optional
         Title of the Axes (e.g. the terrain).
+    scaled : bool
+        Scale each subject to the model's amplitude (:func:`scaled_fluctuations`), as the
+        paper does for display; then both axes are in sqrt(gL), and a dashed diagonal
+        (``gid="identity"``) marks a perfect prediction.
 
     Returns
     -------
@@ -133,13 +224,164 @@ def plot_fluctuation_scatter(model, speeds, ax=None, color="k", label=None):
     2
     """
     ax = axes_or_new(ax)
-    x, y = demeaned_speeds(model, speeds)
+    x, y = (scaled_fluctuations if scaled else demeaned_speeds)(model, speeds)
     for k in range(y.shape[1]):
         ax.plot(x, y[:, k], color=color, marker="o", markersize=2.5, linewidth=0.5, alpha=0.6)
     ax.axhline(0, color="0.8", linewidth=0.6, zorder=0, gid="zero")
     ax.axvline(0, color="0.8", linewidth=0.6, zorder=0, gid="zero")
-    ax.set(xlabel=r"model fluctuation ($\sqrt{gL}$)", ylabel="human fluctuation (m/s)", title=label or "")
+    if scaled:
+        end = np.abs(x).max()
+        ax.plot([-end, end], [-end, end], color="0.5", linestyle="--", linewidth=0.8, gid="identity")
+    ylabel = r"human, scaled ($\sqrt{gL}$)" if scaled else "human fluctuation (m/s)"
+    ax.set(xlabel=r"model fluctuation ($\sqrt{gL}$)", ylabel=ylabel, title=label or "")
     return ax
+
+
+def plot_fluctuation_scatters(model, human, correlations=None, terrains=None, scaled=True, axes=None):
+    """The paper's Fig. 8A: one panel per terrain, and all terrains together in the last.
+
+    Parameters
+    ----------
+    model : dict of str -> array_like
+        Model stride speeds per footfall of each terrain.
+    human : dict of str -> (speeds, i)
+        As :func:`walklib.datasets.human_matrix` returns them.
+    correlations : dict of str -> walklib.stats.Correlation, optional
+        Each panel's title then gives rho.
+    terrains : sequence of str, optional
+        Default the keys of ``model``.
+    scaled : bool
+        :func:`scaled_fluctuations` (default, as the paper) or the raw fluctuations.
+    axes : array of Axes, optional
+        At least ``len(terrains) + 1``; extra ones are hidden.
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+        A new figure is a 3-column grid (8 in wide) with shared axes: one panel per
+        terrain from :func:`plot_fluctuation_scatter` in its colour, then the overlay.
+
+    Examples
+    --------
+    >>> m = {"U": [0.47, 0.50, 0.46]}
+    >>> h = {"U": ([[1.4, 1.3], [1.5, 1.4], [1.3, 1.2]], [-1, 0, 1])}
+    >>> axes = plot_fluctuation_scatters(m, h)
+    >>> [ax.get_title() for ax in axes[:2]]
+    ['U', 'all terrains']
+    """
+    terrains = list(model) if terrains is None else list(terrains)
+    correlations = correlations or {}
+    if axes is None:
+        rows = -(-(len(terrains) + 1) // 3)
+        _, axes = plt.subplots(rows, 3, figsize=(8, 2.5 * rows + 0.3), sharex=True, sharey=True,
+                               constrained_layout=True, squeeze=False)
+    axes = np.asarray(axes).ravel()
+    for k, name in enumerate(terrains):
+        title = name if name not in correlations else f"{name}, ρ = {correlations[name].rho:.2f}"
+        for ax in (axes[k], axes[len(terrains)]):
+            plot_fluctuation_scatter(model[name], human[name][0], ax=ax, color=terrain_color(name),
+                                     label=title, scaled=scaled)
+    axes[len(terrains)].set_title("all terrains")
+    for ax in axes[len(terrains) + 1:]:
+        ax.set_visible(False)
+    shown = len(terrains) + 1
+    for k, ax in enumerate(axes[:shown]):
+        ax.label_outer()
+        if k + 3 >= shown:                       # nothing shown below it: give it its own x axis
+            ax.tick_params(labelbottom=True)
+            ax.set_xlabel(r"model fluctuation ($\sqrt{gL}$)")
+    return axes
+
+
+def plot_step_residuals(residuals, ax=None, color="k", title=None, alpha=0.05):
+    """Human and scaled model fluctuation per step, and the residual with its significance.
+
+    Parameters
+    ----------
+    residuals : pandas.DataFrame
+        From :func:`walklib.residuals.step_residuals`.
+    color : color
+        Of the human line and the residual bars (e.g. the terrain's).
+    title : str, optional
+    alpha : float
+        A * marks every step whose Bonferroni-corrected P is below it.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Lines ``human`` and ``model (scaled)``, one bar per step (the residual), a *
+        above each significant step (``ax.texts``), the dashed i = 0 line.
+
+    Examples
+    --------
+    >>> from walklib.residuals import step_residuals
+    >>> ax = plot_step_residuals(step_residuals("UD"), title="UD")
+    >>> [t.get_position()[0] for t in ax.texts][:1]
+    [2]
+    """
+    ax = axes_or_new(ax, figsize=(5, 3))
+    i = residuals.index.to_numpy()
+    ax.bar(i, residuals.residual, color=color, alpha=0.3, width=0.7, label="residual")
+    ax.plot(i, residuals.human, color=color, marker="o", markersize=3, label="human")
+    ax.plot(i, residuals.scaled_model, color="0.3", linestyle="--", marker="s", markersize=2.5,
+            label=f"model × {residuals.attrs['scale']:.2f}")
+    top = residuals[["human", "scaled_model", "residual"]].abs().to_numpy().max()
+    for step, row in residuals.iterrows():
+        if row.p_bonferroni < alpha:
+            ax.text(step, max(row.residual, 0) + 0.04 * top, "*", ha="center", va="bottom")
+    mark_first_uneven(ax)
+    ax.axhline(0, color="0.8", linewidth=0.6, zorder=0, gid="zero")
+    ax.set(xlabel="step $i$", ylabel="fluctuation (% of mean)", title=title or "")
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    return ax
+
+
+def plot_low_pass(human, model, i=None, axes=None, color="k", title=None):
+    """Human against model smoothness: the paper's "low-pass filter" remark (Results 3).
+
+    Parameters
+    ----------
+    human, model : array_like
+        Fluctuation per step (e.g. % of the mean), the human mean and the model.
+    i : array_like, optional
+        Step indices (default 0, 1, ...).
+    axes : pair of Axes, optional
+        (time, spectrum).
+    color : color
+        Of the human lines.
+    title : str, optional
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+        Top: the human fluctuation, the model scaled to the human's s.d. and that scaled
+        model after :func:`walklib.lowpass.moving_average`. Bottom: the share of the
+        variance at each frequency (:func:`walklib.lowpass.spectrum`) of human and model.
+
+    Examples
+    --------
+    >>> top, bottom = plot_low_pass([1.0, -1.0, 2.0, 0.0, -2.0], [2.0, -2.0, 2.0, -1.0, -1.0])
+    >>> [line.get_label() for line in bottom.lines]
+    ['human', 'model']
+    """
+    human, model = np.asarray(human, float), np.asarray(model, float)
+    i = np.arange(len(human)) if i is None else np.asarray(i)
+    scaled = (model - model.mean()) * human.std() / model.std()
+    if axes is None:
+        _, axes = plt.subplots(2, 1, figsize=(4.2, 5), constrained_layout=True)
+    top, bottom = axes
+    top.plot(i, human, color=color, marker="o", markersize=3, label="human mean")
+    top.plot(i, scaled, color="0.3", linestyle="--", linewidth=1, label="model (scaled)")
+    top.plot(i, moving_average(scaled), color="0.3", linewidth=2, alpha=0.5, label="model, smoothed")
+    mark_first_uneven(top)
+    top.set(xlabel="step $i$", ylabel="fluctuation (% of mean)", title=title or "")
+    top.xaxis.get_major_locator().set_params(integer=True)
+    for values, style, label in ((human, dict(color=color, marker="o"), "human"),
+                                 (model, dict(color="0.3", marker="s", linestyle="--"), "model")):
+        f, share = spectrum(values)
+        bottom.plot(f, share, markersize=3, label=label, **style)
+    bottom.set(xlabel="frequency (cycles per step)", ylabel="share of variance", xlim=(0, 0.5))
+    return np.asarray(axes)
 
 
 def plot_correlation_bars(correlations, ax=None, colors=None, mean_label=True):

@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ._common import axes_or_new, mark_first_uneven
+from .colors import terrain_color
 
 #: Axis labels (with units) of the columns of :func:`walklib.datasets.load_human`.
 HUMAN_LABELS = {"time_s": "time $t$ (s)", "i": "step $i$", "speed_mps": "speed (m/s)"}
@@ -58,7 +59,7 @@ def human_speed_profile(human, terrain):
                        sd_fluctuation=("fluctuation", "std"), subjects=("subject", "nunique"))
 
 
-def plot_human_subjects(human, terrain, ax=None, x="time_s", **style):
+def plot_human_subjects(human, terrain, ax=None, x="time_s", color=None, **style):
     """Each subject's speed per footfall on one terrain (mean over the subject's trials), one line each.
 
     Like the upper panels of the paper's Fig. 5. Subjects walk at their own
@@ -72,6 +73,8 @@ def plot_human_subjects(human, terrain, ax=None, x="time_s", **style):
         A value of its ``terrain`` column.
     x : {"time_s", "i"}
         Plot against time (s, 0 at the first uneven footfall), or step index.
+    color : color, optional
+        Of every subject's line; default the terrain's (:func:`~walklib.plotting.terrain_color`).
     **style
         Passed to ``Axes.plot``.
 
@@ -87,7 +90,8 @@ def plot_human_subjects(human, terrain, ax=None, x="time_s", **style):
     11
     """
     ax = axes_or_new(ax)
-    style = {"marker": "o", "markersize": 2, "linewidth": 0.8, "alpha": 0.8, **style}
+    color = terrain_color(terrain) if color is None else color
+    style = {"marker": "o", "markersize": 2, "linewidth": 0.8, "alpha": 0.6, "color": color, **style}
     for subject, rows in _human_terrain(human, terrain).groupby("subject"):
         rows = rows.sort_values("i")
         ax.plot(rows[x], rows.speed_mps, label=f"subject {subject}", **style)
@@ -96,7 +100,7 @@ def plot_human_subjects(human, terrain, ax=None, x="time_s", **style):
     return ax
 
 
-def plot_human_speeds(human, terrain, ax=None, x="time_s", color="k"):
+def plot_human_speeds(human, terrain, ax=None, x="time_s", color=None):
     """Across-subject mean speed per footfall on one terrain, with two ±1 s.d. bands.
 
     Like the lower panels of the paper's Fig. 5: the light band is the s.d.
@@ -113,8 +117,9 @@ def plot_human_speeds(human, terrain, ax=None, x="time_s", color="k"):
         A value of its ``terrain`` column.
     x : {"time_s", "i"}
         Plot against mean footfall time (s), or step index.
-    color : color
-        Of the mean line and both bands.
+    color : color, optional
+        Of the mean line and both bands; default the terrain's
+        (:func:`~walklib.plotting.terrain_color`).
 
     Returns
     -------
@@ -128,10 +133,11 @@ def plot_human_speeds(human, terrain, ax=None, x="time_s", color="k"):
     ['±1 s.d. (speeds)', '±1 s.d. (fluctuations)']
     """
     ax = axes_or_new(ax)
+    color = terrain_color(terrain) if color is None else color
     profile = human_speed_profile(human, terrain)
     where = profile.index.to_numpy() if x == "i" else profile[x].to_numpy()
-    for sd, alpha, label in ((profile.sd_total, 0.15, "±1 s.d. (speeds)"),
-                             (profile.sd_fluctuation, 0.35, "±1 s.d. (fluctuations)")):
+    for sd, alpha, label in ((profile.sd_total, 0.18, "±1 s.d. (speeds)"),
+                             (profile.sd_fluctuation, 0.45, "±1 s.d. (fluctuations)")):
         ax.fill_between(where, profile["mean"] - sd, profile["mean"] + sd, color=color, alpha=alpha,
                         linewidth=0, label=label)
     ax.plot(where, profile["mean"], color=color, marker="o", markersize=3, label="mean")
@@ -140,41 +146,56 @@ def plot_human_speeds(human, terrain, ax=None, x="time_s", color="k"):
     return ax
 
 
-def plot_human_terrains(human, terrains, x="time_s", axes=None):
-    """The paper's Fig. 5 for several terrains: subjects above, mean ± s.d. below, one column each.
+def plot_human_terrains(human, terrains, x="time_s", axes=None, columns=3):
+    """The paper's Fig. 5 for several terrains: subjects above, mean ± s.d. below, per terrain.
 
     Parameters
     ----------
     human : pandas.DataFrame
         From :func:`walklib.datasets.load_human`.
     terrains : sequence of str
-        Values of its ``terrain`` column, one column of panels each.
+        Values of its ``terrain`` column, one pair of panels each.
     x : {"time_s", "i"}
     axes : array of Axes, optional
-        Shape ``(2, len(terrains))``.
+        Shape ``(2, len(terrains))``: (top, bottom) of each terrain.
+    columns : int
+        Terrains side by side before the grid wraps to a new pair of rows (default 3,
+        which keeps a new figure within 9 in).
 
     Returns
     -------
     numpy.ndarray of Axes
         Shape ``(2, len(terrains))``: row 0 from :func:`plot_human_subjects`,
-        row 1 from :func:`plot_human_speeds`. Each row shares its speed axis.
+        row 1 from :func:`plot_human_speeds`. All top panels share their speed axis,
+        and so do all bottom panels.
 
     Examples
     --------
     >>> from walklib.datasets import load_human
     >>> plot_human_terrains(load_human(), ["control2", "P"]).shape
     (2, 2)
+    >>> axes = plot_human_terrains(load_human(), ["control1", "U", "D", "UD"])
+    >>> axes.shape, axes[0, 0].figure.get_size_inches().round(2).tolist()   # wrapped: 2 x 3 pairs
+    ((2, 4), [9.0, 9.6])
     """
+    n = len(terrains)
     if axes is None:
-        _, axes = plt.subplots(2, len(terrains), figsize=(2.6 * len(terrains) + 1, 5), squeeze=False,
-                               sharey="row", constrained_layout=True)
-    axes = np.asarray(axes).reshape(2, len(terrains))
+        cols, pairs = min(n, columns), -(-n // columns)
+        fig, grid = plt.subplots(2 * pairs, cols, figsize=(2.8 * cols + 0.6, 4.8 * pairs),
+                                 squeeze=False, constrained_layout=True)
+        axes = np.array([[grid[2 * (k // cols) + row, k % cols] for k in range(n)] for row in (0, 1)])
+        for ax in set(grid.flat) - set(axes.flat):
+            ax.set_visible(False)                       # the unused places of the last pair of rows
+        for row in (0, 1):
+            for ax in axes[row, 1:]:
+                ax.sharey(axes[row, 0])
+    axes = np.asarray(axes).reshape(2, n)
     for column, terrain in enumerate(terrains):
         plot_human_subjects(human, terrain, ax=axes[0, column], x=x)
         plot_human_speeds(human, terrain, ax=axes[1, column], x=x)
         axes[0, column].set_xlabel("")
         axes[1, column].set_title("")
-        if column:
+        if column % columns:
             axes[0, column].set_ylabel("")
             axes[1, column].set_ylabel("")
     return axes
