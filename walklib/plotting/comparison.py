@@ -131,7 +131,8 @@ def plot_model_vs_human_terrains(model, human, correlations=None, terrains=None,
     numpy.ndarray of Axes
         Shape ``(2, len(terrains))`` from :func:`plot_model_vs_human`, each terrain in its
         colour (:func:`~walklib.plotting.terrain_color`; controls gray). A new figure is
-        ``2.8 n + 0.6`` in wide: three terrains fit in 9 in.
+        ``2.7 n + 0.4`` in wide (three terrains fit in 8.5 in), its model panels sharing one
+        speed axis and its human panels another, so amplitudes compare across terrains.
 
     Examples
     --------
@@ -144,8 +145,8 @@ def plot_model_vs_human_terrains(model, human, correlations=None, terrains=None,
     terrains = list(model) if terrains is None else list(terrains)
     correlations, titles = correlations or {}, titles or {}
     if axes is None:
-        _, axes = plt.subplots(2, len(terrains), figsize=(2.8 * len(terrains) + 0.6, 4.6),
-                               squeeze=False, constrained_layout=True)
+        _, axes = plt.subplots(2, len(terrains), figsize=(2.7 * len(terrains) + 0.4, 4.6),
+                               squeeze=False, sharey="row", constrained_layout=True)
     axes = np.asarray(axes).reshape(2, len(terrains))
     for k, name in enumerate(terrains):
         speeds, i = human[name]
@@ -282,6 +283,7 @@ def plot_fluctuation_scatters(model, human, correlations=None, terrains=None, sc
             plot_fluctuation_scatter(model[name], human[name][0], ax=ax, color=terrain_color(name),
                                      label=title, scaled=scaled)
     axes[len(terrains)].set_title("all terrains")
+    axes[0].xaxis.set_major_locator(plt.MaxNLocator(4))     # shared: readable ticks on all
     for ax in axes[len(terrains) + 1:]:
         ax.set_visible(False)
     shown = len(terrains) + 1
@@ -309,8 +311,8 @@ def plot_step_residuals(residuals, ax=None, color="k", title=None, alpha=0.05):
     Returns
     -------
     matplotlib.axes.Axes
-        Lines ``human`` and ``model (scaled)``, one bar per step (the residual), a *
-        above each significant step (``ax.texts``), the dashed i = 0 line.
+        Lines ``human`` and ``model (scaled)``, one bar per step (the residual), a * in
+        a row above the data at each significant step (``ax.texts``), the dashed i = 0 line.
 
     Examples
     --------
@@ -325,10 +327,13 @@ def plot_step_residuals(residuals, ax=None, color="k", title=None, alpha=0.05):
     ax.plot(i, residuals.human, color=color, marker="o", markersize=3, label="human")
     ax.plot(i, residuals.scaled_model, color="0.3", linestyle="--", marker="s", markersize=2.5,
             label=f"model × {residuals.attrs['scale']:.2f}")
-    top = residuals[["human", "scaled_model", "residual"]].abs().to_numpy().max()
-    for step, row in residuals.iterrows():
-        if row.p_bonferroni < alpha:
-            ax.text(step, max(row.residual, 0) + 0.04 * top, "*", ha="center", va="bottom")
+    values = residuals[["human", "scaled_model", "residual"]].to_numpy()
+    low, high = values.min(), values.max()
+    row = high + 0.06 * (high - low)             # the marks: one row above all the data
+    for step, p in residuals.p_bonferroni.items():
+        if p < alpha:
+            ax.text(step, row, "*", ha="center", va="bottom")
+    ax.set_ylim(low - 0.06 * (high - low), high + 0.2 * (high - low))
     mark_first_uneven(ax)
     ax.axhline(0, color="0.8", linewidth=0.6, zorder=0, gid="zero")
     ax.set(xlabel="step $i$", ylabel="fluctuation (% of mean)", title=title or "")
@@ -460,7 +465,7 @@ def plot_log_likelihood_null(ratio, ax=None, bins=30, color="0.6"):
     ax.axvline(ratio.log_likelihood, color="tab:red", linewidth=2, label="model")
     ax.set(xlabel="log-likelihood (nats)", ylabel="shuffled models",
            title=f"{ratio.terrain}: log-likelihood ratio {ratio.mean:.0f} ± {ratio.sd:.0f} (nats)")
-    ax.legend(fontsize="small", loc="upper left")
+    ax.legend(fontsize="small", loc="best")
     return ax
 
 

@@ -160,7 +160,7 @@ def plot_human_terrains(human, terrains, x="time_s", axes=None, columns=3):
         Shape ``(2, len(terrains))``: (top, bottom) of each terrain.
     columns : int
         Terrains side by side before the grid wraps to a new pair of rows (default 3,
-        which keeps a new figure within 9 in).
+        which keeps a new figure within 8.5 in).
 
     Returns
     -------
@@ -176,12 +176,12 @@ def plot_human_terrains(human, terrains, x="time_s", axes=None, columns=3):
     (2, 2)
     >>> axes = plot_human_terrains(load_human(), ["control1", "U", "D", "UD"])
     >>> axes.shape, axes[0, 0].figure.get_size_inches().round(2).tolist()   # wrapped: 2 x 3 pairs
-    ((2, 4), [9.0, 9.6])
+    ((2, 4), [8.5, 9.6])
     """
     n = len(terrains)
     if axes is None:
         cols, pairs = min(n, columns), -(-n // columns)
-        fig, grid = plt.subplots(2 * pairs, cols, figsize=(2.8 * cols + 0.6, 4.8 * pairs),
+        fig, grid = plt.subplots(2 * pairs, cols, figsize=(2.7 * cols + 0.4, 4.8 * pairs),
                                  squeeze=False, constrained_layout=True)
         axes = np.array([[grid[2 * (k // cols) + row, k % cols] for k in range(n)] for row in (0, 1)])
         for ax in set(grid.flat) - set(axes.flat):
