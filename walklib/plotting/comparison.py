@@ -151,7 +151,8 @@ def plot_model_vs_human_terrains(model, human, correlations=None, terrains=None,
     for k, name in enumerate(terrains):
         speeds, i = human[name]
         plot_model_vs_human(model[name], speeds, i, correlation=correlations.get(name),
-                            title=titles.get(name, name), axes=axes[:, k], color=terrain_color(name))
+                            title=titles.get(name, name), axes=axes[:, k],
+                            color=terrain_color(name))
         if k:
             axes[0, k].set_ylabel("")
             axes[1, k].set_ylabel("")
@@ -232,13 +233,15 @@ def plot_fluctuation_scatter(model, speeds, ax=None, color="k", label=None, scal
     ax.axvline(0, color="0.8", linewidth=0.6, zorder=0, gid="zero")
     if scaled:
         end = np.abs(x).max()
-        ax.plot([-end, end], [-end, end], color="0.5", linestyle="--", linewidth=0.8, gid="identity")
+        ax.plot([-end, end], [-end, end], color="0.5", linestyle="--", linewidth=0.8,
+                gid="identity")
     ylabel = r"human, scaled ($\sqrt{gL}$)" if scaled else "human fluctuation (m/s)"
     ax.set(xlabel=r"model fluctuation ($\sqrt{gL}$)", ylabel=ylabel, title=label or "")
     return ax
 
 
-def plot_fluctuation_scatters(model, human, correlations=None, terrains=None, scaled=True, axes=None):
+def plot_fluctuation_scatters(model, human, correlations=None, terrains=None, scaled=True,
+                              axes=None):
     """The paper's Fig. 8A: one panel per terrain, and all terrains together in the last.
 
     Parameters
@@ -377,7 +380,8 @@ def plot_low_pass(human, model, i=None, axes=None, color="k", title=None):
     top, bottom = axes
     top.plot(i, human, color=color, marker="o", markersize=3, label="human mean")
     top.plot(i, scaled, color="0.3", linestyle="--", linewidth=1, label="model (scaled)")
-    top.plot(i, moving_average(scaled), color="0.3", linewidth=2, alpha=0.5, label="model, smoothed")
+    top.plot(i, moving_average(scaled), color="0.3", linewidth=2, alpha=0.5,
+             label="model, smoothed")
     mark_first_uneven(top)
     top.set(xlabel="step $i$", ylabel="fluctuation (% of mean)", title=title or "")
     top.xaxis.get_major_locator().set_params(integer=True)
