@@ -35,3 +35,40 @@ def test_bad_arguments():
         persistence(n_steps=0)
     with pytest.raises(ValueError, match="perturbation must be between 0 and the mid-stance speed"):
         persistence(perturbation=1.0)
+
+
+def test_two_energies_of_a_speed_perturbation():
+    """(dv)^2/2 decays as carry^2 per step; the excess kinetic energy (about V dv) as carry."""
+    w = Walker()
+    p = persistence(w, n_steps=14, perturbation=1e-6)
+    steps = p.steps
+    # first order in dv: the excess kinetic energy ((V+dv)^2 - V^2)/2 decays like the momentum
+    np.testing.assert_allclose(steps.excess_energy_fraction, steps.momentum_fraction, rtol=1e-5)
+    np.testing.assert_allclose(steps.energy_fraction, steps.excess_energy_fraction**2, rtol=1e-5)
+    # steps to fall below 1 %: the table agrees with the linearization for both measures
+    for measure, column in (("energy", "energy_fraction"),
+                            ("excess_energy", "excess_energy_fraction")):
+        n = p.steps_until_below(0.01, measure)
+        assert steps[column].iloc[n] < 0.01 < steps[column].iloc[n - 1], measure
+    # the paper's "< 1 % after seven steps" holds only for (dv)^2/2
+    assert p.steps_until_below(0.01, "energy") == 7
+    assert p.steps_until_below(0.01, "excess_energy") > 7
+    assert steps.excess_energy_fraction.iloc[7] > 0.05
+
+
+def test_excess_energy_of_a_finite_perturbation_is_exact():
+    w = Walker()
+    dv0 = 0.05
+    p = persistence(w, n_steps=3, perturbation=dv0)
+    V = w.midstance_speed
+    v = V + p.steps.speed_perturbation.to_numpy()
+    np.testing.assert_allclose(p.steps.excess_energy_fraction,
+                               (v**2 - V**2) / ((V + dv0) ** 2 - V**2))
+
+
+def test_steps_until_below_rejects_bad_arguments():
+    p = persistence()
+    with pytest.raises(ValueError, match="unknown measure 'power'"):
+        p.steps_until_below(0.01, "power")
+    with pytest.raises(ValueError, match="fraction must be between 0 and 1"):
+        p.steps_until_below(1.5)

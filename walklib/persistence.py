@@ -4,6 +4,18 @@ With nominal push-offs on level ground, a perturbation of the mid-stance speed
 decays by a constant fraction each step, because each collision dissipates part
 of it. The paper: about 70% of the momentum is carried into the next step, and
 less than 1% of the perturbation's kinetic energy persists after seven steps.
+
+"The perturbation's kinetic energy" can mean two things for a speed perturbation
+``dv`` about the mid-stance speed ``V`` (unit mass):
+
+- the kinetic energy of the perturbation itself, ``dv**2 / 2``
+  (``energy_fraction``), which decays as ``carry**2`` per step;
+- the excess kinetic energy, ``((V + dv)**2 - V**2) / 2 = V dv + dv**2 / 2``
+  (``excess_energy_fraction``), which to first order is ``V dv`` and decays like
+  the momentum, ``carry`` per step.
+
+Only the first falls below 1% after seven steps; the second takes about twice as
+many (see :meth:`Persistence.steps_until_below`).
 """
 from __future__ import annotations
 
@@ -27,7 +39,8 @@ class Persistence:
         One row per step n = 0..n_steps: ``step``, ``speed_perturbation`` (sqrt(gL)),
         ``momentum_fraction`` (of the initial perturbation), ``carried`` (fraction
         of the previous step's, NaN at n = 0), ``energy_fraction`` (of the initial
-        perturbation's kinetic energy (1/2) dv**2).
+        perturbation's kinetic energy (1/2) dv**2), ``excess_energy_fraction`` (of the
+        initial excess kinetic energy ((V + dv)**2 - V**2) / 2, about V dv).
     carry_fraction : float
         Fraction of momentum carried into the next step, from the exact
         linearization of the step map at the nominal gait.
@@ -42,7 +55,28 @@ class Persistence:
 
     def steps_until_energy_below(self, fraction: float) -> int:
         """Fewest steps after which the perturbation's energy is below ``fraction`` of its start."""
-        return math.ceil(math.log(fraction) / (2 * math.log(self.carry_fraction)))
+        return self.steps_until_below(fraction, "energy")
+
+    def steps_until_below(self, fraction: float, measure: str = "energy") -> int:
+        """Fewest steps after which ``measure`` is below ``fraction`` of its start.
+
+        ``measure`` is ``"momentum"`` or ``"excess_energy"`` (both decay as
+        ``carry**n``, to first order in the perturbation) or ``"energy"`` (the
+        perturbation's own kinetic energy dv**2/2, which decays as ``carry**(2n)``).
+        From the linearization, so valid for small perturbations.
+
+        Examples
+        --------
+        >>> p = persistence()
+        >>> p.steps_until_below(0.01, "energy"), p.steps_until_below(0.01, "excess_energy")
+        (7, 13)
+        """
+        powers = {"momentum": 1, "excess_energy": 1, "energy": 2}
+        if measure not in powers:
+            raise ValueError(f"unknown measure {measure!r}: choose one of {', '.join(powers)}.")
+        if not 0 < fraction < 1:
+            raise ValueError(f"fraction must be between 0 and 1, got {fraction!r}.")
+        return math.ceil(math.log(fraction) / (powers[measure] * math.log(self.carry_fraction)))
 
 
 def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: float = 1e-4) -> Persistence:
@@ -55,6 +89,8 @@ def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: f
     0.68
     >>> bool(p.steps.energy_fraction.iloc[7] < 0.01)   # paper: < 1 % after seven steps
     True
+    >>> round(float(p.steps.excess_energy_fraction.iloc[7]), 3)   # V dv: decays like momentum
+    0.069
     """
     walker = walker or Walker()
     if not (isinstance(n_steps, int) and n_steps >= 1):
@@ -68,10 +104,12 @@ def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: f
         dv.append(v[-1] - V)
     dv = np.asarray(dv)
     frac = dv / perturbation
+    excess = dv * (2 * V + dv) / (perturbation * (2 * V + perturbation))  # ((V+dv)^2 - V^2) ratio
     table = pd.DataFrame({"step": np.arange(n_steps + 1), "speed_perturbation": dv,
                           "momentum_fraction": frac,
                           "carried": np.concatenate([[np.nan], frac[1:] / frac[:-1]]),
-                          "energy_fraction": frac**2})
+                          "energy_fraction": frac**2,
+                          "excess_energy_fraction": excess})
     carry = _carry_fraction(walker)
     return Persistence(steps=table, carry_fraction=carry, distance=walker.step_length / -math.log(carry))
 
