@@ -6,6 +6,7 @@ parts:
     numbered: true
     chapters:
       - file: book/step_to_step
+      - file: book/uneven_steps
       - file: book/optimal_plans
       - file: book/finite_horizons
   - caption: The human data

@@ -9,6 +9,7 @@ them; none calls ``plt.show()``.
 - :mod:`walklib.plotting.colors`: one colour per terrain, book-wide.
 - :mod:`walklib.plotting.transition`: the task, the model and the transition (Fig. 2A-C), cobwebs.
 - :mod:`walklib.plotting.animation`: the walker walking (poses, HTML/JS animation).
+- :mod:`walklib.plotting.momentum`: momentum persistence and the speed deficit after a step.
 """
 from .colors import LEVEL_COLOR, TERRAIN_COLORS, terrain_color
 from .comparison import (demeaned_speeds, mean_horizon_correlation, plot_correlation_bars,
@@ -17,6 +18,7 @@ from .comparison import (demeaned_speeds, mean_horizon_correlation, plot_correla
 from .human import HUMAN_CREDIT, HUMAN_LABELS, human_speed_profile, plot_human_speeds, plot_human_subjects, \
     plot_human_terrains
 from .animation import WalkerAnimation, plot_walker_poses, walker_poses
+from .momentum import plot_persistence, plot_speed_deficit
 from .transition import (plot_cobweb, plot_model, plot_step_outcomes, plot_task,
                          plot_transition_velocities)
 from .model import (HORIZON_CMAP, LABELS, plot_horizon_sweep, plot_plan, plot_stance, plot_step_map,
@@ -28,4 +30,5 @@ __all__ = ["LABELS", "HORIZON_CMAP", "plot_terrain", "plot_plan", "plot_strategi
            "terrain_color",           "demeaned_speeds", "plot_model_vs_human", "plot_fluctuation_scatter", "plot_correlation_bars",
            "plot_log_likelihood_null", "mean_horizon_correlation", "plot_horizon_correlations",
            "plot_task", "plot_model", "plot_transition_velocities", "plot_cobweb", "plot_step_outcomes",
-           "WalkerAnimation", "plot_walker_poses", "walker_poses"]
+           "WalkerAnimation", "plot_walker_poses", "walker_poses", "plot_persistence",
+           "plot_speed_deficit"]

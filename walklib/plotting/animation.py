@@ -195,7 +195,7 @@ class WalkerAnimation:
     >>> plt.close(movie.figure)
     """
 
-    def __init__(self, plan, dt: float = 0.3, window: float = 5.0, figsize=(7.5, 2.4),
+    def __init__(self, plan, dt: float = 0.3, window: float = 5.0, figsize=(7.5, 2.2),
                  dpi: int = 72):
         if not dt > 0:
             raise ValueError(f"dt must be a positive time between frames (sqrt(L/g)), got {dt!r}.")
@@ -203,15 +203,17 @@ class WalkerAnimation:
         self.frames = _pick_frames(walker_poses(plan), dt)
         self.interval = 1000 * to_si_time(dt)
         self.window = window
-        self.figure, self.ax = plt.subplots(figsize=figsize, dpi=dpi, constrained_layout=True)
+        self.figure, self.ax = plt.subplots(figsize=figsize, dpi=dpi)
+        self.figure.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=1.0)  # fixed: fast
         _draw_ground(self.ax, plan)
+        self.ax.set_axis_off()  # the camera moves; the step, time and speed are in the label
         (self._trail,) = self.ax.plot([], [], color=COM_COLOR, linewidth=0.8, alpha=0.6,
                                       gid="com-path")
         self._walker = _Walker(self.ax)
         self._label = self.ax.text(0.01, 0.96, "", transform=self.ax.transAxes, va="top",
                                    fontsize=9)
         self.ax.set_ylim(min(self.frames.stance_y.min(), 0.0) - 0.15,
-                         self.frames.com_y.max() + 0.15)
+                         self.frames.com_y.max() + 0.35)  # room for the label
 
     def draw(self, k: int):
         """Draw frame ``k``; returns the artists (swing leg, stance leg, COM, trail, label)."""

@@ -1,0 +1,65 @@
+"""Figures of momentum persistence (walklib.plotting.momentum) draw the persistence numbers."""
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from walklib import plan  # noqa: E402
+from walklib.persistence import persistence  # noqa: E402
+from walklib.plotting.colors import terrain_color  # noqa: E402
+from walklib.plotting.momentum import plot_persistence, plot_speed_deficit  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+def _lines(ax, gid):
+    return [ln for ln in ax.lines if ln.get_gid() == gid]
+
+
+def test_persistence_figure_draws_the_three_measures_and_where_each_energy_is_below_1_percent():
+    p = persistence(n_steps=14)
+    ax = plot_persistence(p)
+    for gid, column in (("momentum", "momentum_fraction"), ("energy", "energy_fraction"),
+                        ("excess_energy", "excess_energy_fraction")):
+        (line,) = _lines(ax, gid)
+        np.testing.assert_array_equal(line.get_xdata(), p.steps.step)
+        np.testing.assert_allclose(line.get_ydata(), p.steps[column])
+    (threshold,) = _lines(ax, "threshold")
+    assert np.all(np.asarray(threshold.get_ydata()) == 0.01)
+    marks = sorted(line.get_xdata()[0] for line in _lines(ax, "first-below"))
+    assert marks == [p.steps_until_below(0.01, "energy"),
+                     p.steps_until_below(0.01, "excess_energy")]
+    # at each mark, that curve has just crossed the threshold
+    for mark, gid in zip(marks, ("energy", "excess_energy")):
+        y = np.asarray(_lines(ax, gid)[0].get_ydata())
+        assert y[mark] < 0.01 < y[mark - 1]
+    assert ax.get_yscale() == "log"
+
+
+def test_marks_beyond_the_table_are_left_out():
+    ax = plot_persistence(persistence(n_steps=8))
+    assert [line.get_xdata()[0] for line in _lines(ax, "first-below")] == [7]
+
+
+def test_speed_deficit_figure_draws_the_gap_to_nominal_and_its_geometric_decay():
+    carry = persistence().carry_fraction
+    plans = [plan("U", strategy="none"), plan("D", strategy="none")]
+    ax = plot_speed_deficit(plans, carry)
+    for p in plans:
+        (data,) = _lines(ax, p.terrain_name)
+        (model,) = _lines(ax, f"{p.terrain_name}-geometric")
+        after = p.steps[p.steps.i >= 0]
+        np.testing.assert_array_equal(data.get_xdata(), after.i)
+        np.testing.assert_allclose(data.get_ydata(),
+                                   np.abs(after.midstance_speed - p.walker.midstance_speed))
+        ratio = np.asarray(model.get_ydata())[1:] / np.asarray(model.get_ydata())[:-1]
+        np.testing.assert_allclose(ratio, carry)
+        assert model.get_ydata()[0] == data.get_ydata()[0]
+        assert data.get_color() == terrain_color(p.terrain_name)

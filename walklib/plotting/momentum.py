@@ -1,0 +1,93 @@
+"""Figures of momentum persistence: how a speed perturbation dies away step by step.
+
+- :func:`plot_persistence`: the fractions of momentum and of two kinds of kinetic energy left
+  after each step (:func:`walklib.persistence.persistence`), on a log scale;
+- :func:`plot_speed_deficit`: how far a walk's mid-stance speed is from nominal after the
+  first uneven step, against the geometric decay of the carry fraction.
+
+Examples
+--------
+>>> import matplotlib
+>>> matplotlib.use("Agg")
+>>> from walklib.persistence import persistence
+>>> ax = plot_persistence(persistence(n_steps=8))
+>>> [line.get_gid() for line in ax.lines if line.get_gid()][:3]
+['momentum', 'excess_energy', 'energy']
+"""
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.ticker import MaxNLocator
+
+from ._common import axes_or_new
+from .colors import terrain_color
+
+#: Column of the persistence table, curve label and marker of each measure.
+MEASURES = (
+    ("momentum", "momentum_fraction", "momentum (speed) $dv$", "o"),
+    ("excess_energy", "excess_energy_fraction",
+     r"excess kinetic energy $((V+dv)^2 - V^2)/2 \approx V\,dv$", "s"),
+    ("energy", "energy_fraction", r"kinetic energy of the perturbation $dv^2/2$", "^"),
+)
+
+
+def plot_persistence(persistence, ax=None, threshold: float = 0.01):
+    """Fractions of a speed perturbation's momentum and kinetic energy left after each step.
+
+    A dashed line marks ``threshold``; dotted vertical lines mark the first step at which
+    each energy measure is below it (from the linearization,
+    :meth:`walklib.persistence.Persistence.steps_until_below`).
+
+    Examples
+    --------
+    >>> from walklib.persistence import persistence
+    >>> ax = plot_persistence(persistence(n_steps=14))
+    >>> sorted(round(line.get_xdata()[0]) for line in ax.lines if line.get_gid() == "first-below")
+    [7, 13]
+    """
+    ax = axes_or_new(ax, figsize=(7, 4))
+    steps = persistence.steps
+    styles = (dict(color="0.6", linewidth=4, markersize=8),  # under the excess energy
+              dict(color="tab:purple", linestyle="--", markersize=4),
+              dict(color="tab:cyan", markersize=5))
+    for (gid, column, label, marker), style in zip(MEASURES, styles):
+        ax.semilogy(steps.step, steps[column], marker=marker, label=label, gid=gid, **style)
+    ax.axhline(threshold, color="0.5", linestyle="--", linewidth=1, gid="threshold",
+               label=f"{threshold:.0%} of the start")
+    for gid, color in (("excess_energy", "tab:purple"), ("energy", "tab:cyan")):
+        n = persistence.steps_until_below(threshold, gid)
+        if n <= steps.step.iloc[-1]:
+            ax.axvline(n, color=color, linestyle=":", linewidth=1.2, gid="first-below")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set(xlabel="steps $n$ after the perturbation", ylabel="fraction of its initial value")
+    ax.legend(fontsize="small", loc="lower left")
+    return ax
+
+
+def plot_speed_deficit(plans, carry_fraction: float, ax=None):
+    """``|v_i - V|`` for ``i >= 0`` of each plan (log scale), with the decay ``carry**i``.
+
+    For each plan the dashed line starts at its ``|v_0 - V|`` and falls by
+    ``carry_fraction`` per step: the linearized step map's prediction.
+
+    Examples
+    --------
+    >>> from walklib import plan
+    >>> ax = plot_speed_deficit([plan("U", strategy="none")], 0.68)
+    >>> [line.get_gid() for line in ax.lines]
+    ['U', 'U-geometric']
+    """
+    ax = axes_or_new(ax, figsize=(6, 3.6))
+    for p in plans:
+        s = p.steps[p.steps.i >= 0]
+        gap = np.abs(s.midstance_speed.to_numpy() - p.walker.midstance_speed)
+        color = terrain_color(p.terrain_name)
+        ax.semilogy(s.i, gap, "o-", color=color, label=f"{p.terrain_name}, {p.strategy}",
+                    gid=p.terrain_name)
+        ax.semilogy(s.i, gap[0] * carry_fraction ** s.i.to_numpy(), "--", color=color,
+                    linewidth=1, gid=f"{p.terrain_name}-geometric",
+                    label=f"{p.terrain_name}: $|v_0 - V|$ x {carry_fraction:.3f}$^i$")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set(xlabel="step $i$", ylabel=r"$|v_i - V|$ ($\sqrt{gL}$)")
+    ax.legend(fontsize="small")
+    return ax
