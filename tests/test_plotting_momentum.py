@@ -63,3 +63,26 @@ def test_speed_deficit_figure_draws_the_gap_to_nominal_and_its_geometric_decay()
         np.testing.assert_allclose(ratio, carry)
         assert model.get_ydata()[0] == data.get_ydata()[0]
         assert data.get_color() == terrain_color(p.terrain_name)
+
+
+def test_walks_figure_draws_terrains_plans_and_the_nominal_gait():
+    from walklib.plotting.momentum import plot_walks
+    plans = [plan("U", strategy="none"), plan("D", strategy="none")]
+    what = ("midstance_speed", "step_time", "time_gain")
+    axes = plot_walks(plans, what=what)
+    assert len(axes) == len(what) + 1
+    for p in plans:
+        (strip,) = _lines(axes[0], f"terrain-{p.terrain_name}")
+        np.testing.assert_array_equal(strip.get_xdata(), p.steps.i)
+        np.testing.assert_allclose(strip.get_ydata(), p.terrain.heights)
+        assert strip.get_color() == terrain_color(p.terrain_name)
+    for ax, column in zip(axes[1:], what):
+        curves = [ln for ln in ax.lines if ln.get_gid() is None]
+        for curve, p in zip(curves, plans):
+            np.testing.assert_allclose(curve.get_ydata(), p.steps[column])
+    w = plans[0].walker
+    (speed_line,) = _lines(axes[1], "nominal")
+    (time_line,) = _lines(axes[2], "nominal")
+    assert speed_line.get_ydata()[0] == w.midstance_speed
+    assert time_line.get_ydata()[0] == w.step_time
+    assert not _lines(axes[3], "nominal")  # time gain has no nominal line (it is 0)

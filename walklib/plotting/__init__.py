@@ -18,7 +18,7 @@ from .comparison import (demeaned_speeds, mean_horizon_correlation, plot_correla
 from .human import HUMAN_CREDIT, HUMAN_LABELS, human_speed_profile, plot_human_speeds, plot_human_subjects, \
     plot_human_terrains
 from .animation import WalkerAnimation, plot_walker_poses, walker_poses
-from .momentum import plot_persistence, plot_speed_deficit
+from .momentum import plot_persistence, plot_speed_deficit, plot_walks
 from .transition import (plot_cobweb, plot_model, plot_step_outcomes, plot_task,
                          plot_transition_velocities)
 from .model import (HORIZON_CMAP, LABELS, plot_horizon_sweep, plot_plan, plot_stance, plot_step_map,
@@ -31,4 +31,4 @@ __all__ = ["LABELS", "HORIZON_CMAP", "plot_terrain", "plot_plan", "plot_strategi
            "plot_log_likelihood_null", "mean_horizon_correlation", "plot_horizon_correlations",
            "plot_task", "plot_model", "plot_transition_velocities", "plot_cobweb", "plot_step_outcomes",
            "WalkerAnimation", "plot_walker_poses", "walker_poses", "plot_persistence",
-           "plot_speed_deficit"]
+           "plot_speed_deficit", "plot_walks"]

@@ -121,8 +121,12 @@ class _Walker:
         return [self.swing, self.stance, self.com]
 
 
-def _draw_ground(ax, plan):
+def _draw_ground(ax, plan, beyond: float = 0.0):
+    """The terrain's treads, continued level for ``beyond`` (L) before and after the walk."""
     _, _, gx, gy = ground_profile(plan.terrain, plan.walker)
+    if beyond:
+        gx = np.concatenate([[gx[0] - beyond], gx, [gx[-1] + beyond]])
+        gy = np.concatenate([gy[:1], gy, gy[-1:]])
     color = terrain_color(plan.terrain.name)
     ax.fill_between(gx, gy, gy.min() - 0.3, color=color, alpha=0.25, linewidth=0)
     ax.plot(gx, gy, color=color, linewidth=1.5, gid="ground")
@@ -195,8 +199,8 @@ class WalkerAnimation:
     >>> plt.close(movie.figure)
     """
 
-    def __init__(self, plan, dt: float = 0.3, window: float = 5.0, figsize=(7.5, 2.2),
-                 dpi: int = 72):
+    def __init__(self, plan, dt: float = 0.3, window: float = 5.0, figsize=(6.0, 1.8),
+                 dpi: int = 100):
         if not dt > 0:
             raise ValueError(f"dt must be a positive time between frames (sqrt(L/g)), got {dt!r}.")
         self.plan = plan
@@ -205,13 +209,13 @@ class WalkerAnimation:
         self.window = window
         self.figure, self.ax = plt.subplots(figsize=figsize, dpi=dpi)
         self.figure.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=1.0)  # fixed: fast
-        _draw_ground(self.ax, plan)
+        _draw_ground(self.ax, plan, beyond=window)  # level ground before and after the walk
         self.ax.set_axis_off()  # the camera moves; the step, time and speed are in the label
         (self._trail,) = self.ax.plot([], [], color=COM_COLOR, linewidth=0.8, alpha=0.6,
                                       gid="com-path")
         self._walker = _Walker(self.ax)
-        self._label = self.ax.text(0.01, 0.96, "", transform=self.ax.transAxes, va="top",
-                                   fontsize=9)
+        self._label = self.ax.text(0.01, 0.97, "", transform=self.ax.transAxes, va="top",
+                                   fontsize=11)
         self.ax.set_ylim(min(self.frames.stance_y.min(), 0.0) - 0.15,
                          self.frames.com_y.max() + 0.35)  # room for the label
 

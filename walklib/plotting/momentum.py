@@ -3,7 +3,9 @@
 - :func:`plot_persistence`: the fractions of momentum and of two kinds of kinetic energy left
   after each step (:func:`walklib.persistence.persistence`), on a log scale;
 - :func:`plot_speed_deficit`: how far a walk's mid-stance speed is from nominal after the
-  first uneven step, against the geometric decay of the carry fraction.
+  first uneven step, against the geometric decay of the carry fraction;
+- :func:`plot_walks`: several walks step by step under a strip of their terrains, against the
+  nominal gait (for example unexpected steps with no compensation).
 
 Examples
 --------
@@ -19,8 +21,9 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from ._common import axes_or_new
+from ._common import axes_or_new, mark_first_uneven
 from .colors import terrain_color
+from .model import LABELS, plot_plan
 
 #: Column of the persistence table, curve label and marker of each measure.
 MEASURES = (
@@ -91,3 +94,47 @@ def plot_speed_deficit(plans, carry_fraction: float, ax=None):
     ax.set(xlabel="step $i$", ylabel=r"$|v_i - V|$ ($\sqrt{gL}$)")
     ax.legend(fontsize="small")
     return ax
+
+
+def plot_walks(plans, what=("midstance_speed", "step_time", "time_gain"), labels=None,
+               axes=None):
+    """Walks step by step, each in its terrain's colour, under a strip of the terrains.
+
+    The top panel shows the footfall heights (as treads, against step ``i``); the others the
+    plan columns ``what``, with the nominal mid-stance speed and step time dotted.
+
+    Returns
+    -------
+    numpy.ndarray of Axes
+        ``[terrain strip, *panels]``.
+
+    Examples
+    --------
+    >>> from walklib import plan
+    >>> axes = plot_walks([plan("U", strategy="none")])
+    >>> len(axes), axes[-1].get_xlabel()
+    (4, 'step $i$')
+    """
+    import matplotlib.pyplot as plt
+    labels = [p.terrain_name for p in plans] if labels is None else list(labels)
+    if axes is None:
+        _, axes = plt.subplots(len(what) + 1, 1, sharex=True, constrained_layout=True,
+                               figsize=(6.5, 1.4 + 1.7 * len(what)),
+                               gridspec_kw={"height_ratios": [0.6] + [1] * len(what)})
+    axes = np.ravel(axes)
+    nominal = {"midstance_speed": "midstance_speed", "step_time": "step_time"}
+    for p, label in zip(plans, labels):
+        color = terrain_color(p.terrain_name)
+        axes[0].step(p.steps.i, p.steps.height, where="mid", color=color, label=label,
+                     gid=f"terrain-{p.terrain_name}")
+        plot_plan(p, what=what, axes=axes[1:], color=color, label=label)
+    walker = plans[0].walker
+    for ax, column in zip(axes[1:], what):
+        if column in nominal:
+            ax.axhline(getattr(walker, nominal[column]), color="0.6", linestyle=":",
+                       gid="nominal", label="nominal")
+    mark_first_uneven(axes[0])
+    axes[0].set_ylabel(LABELS["height"])
+    axes[0].legend(fontsize="small", ncol=len(plans), loc="lower left", bbox_to_anchor=(0, 1.0),
+                   frameon=False)
+    return axes
