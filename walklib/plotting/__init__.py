@@ -5,6 +5,9 @@ them; none calls ``plt.show()``. One module per topic:
 
 - :mod:`walklib.plotting.colors`: one colour per terrain, book-wide.
 - :mod:`walklib.plotting.model`: terrains, plans, the step map, stance motion, horizon sweeps.
+- :mod:`walklib.plotting.transition`: the task, the model and the transition (Fig. 2A-C), cobwebs.
+- :mod:`walklib.plotting.animation`: the walker walking (poses, HTML/JS animation).
+- :mod:`walklib.plotting.momentum`: momentum persistence and the speed deficit after a step.
 - :mod:`walklib.plotting.concept`: the conceptual Fig. 1 (horizons, trajectories, the planner).
 - :mod:`walklib.plotting.optimizer`: the structure of the CasADi problem.
 - :mod:`walklib.plotting.terrains`: Fig. 3 with terrain strips, and its parameter-study inset.
@@ -16,6 +19,10 @@ them; none calls ``plt.show()``. One module per topic:
 from .colors import LEVEL_COLOR, TERRAIN_COLORS, terrain_color
 from .model import (HORIZON_CMAP, LABELS, STRATEGY_COLORS, plot_horizon_sweep, plot_plan, plot_stance,
                     plot_step_map, plot_strategies, plot_terrain, step_positions, strategy_color)
+from .transition import (plot_cobweb, plot_model, plot_step_outcomes, plot_task,
+                         plot_transition_velocities)
+from .animation import WalkerAnimation, plot_walker_poses, walker_poses
+from .momentum import plot_persistence, plot_speed_deficit, plot_walks
 from .concept import plot_concept, plot_horizon_view, plot_planner_diagram, plot_trajectories
 from .optimizer import constraint_jacobian_pattern, plot_constraint_sparsity
 from .terrains import (plot_parameter_study, plot_prediction, plot_terrain_predictions,
@@ -35,6 +42,10 @@ __all__ = [
     # model
     "LABELS", "HORIZON_CMAP", "STRATEGY_COLORS", "strategy_color", "step_positions", "plot_terrain",
     "plot_plan", "plot_strategies", "plot_step_map", "plot_stance", "plot_horizon_sweep",
+    # transition, animation, momentum
+    "plot_task", "plot_model", "plot_transition_velocities", "plot_cobweb", "plot_step_outcomes",
+    "WalkerAnimation", "plot_walker_poses", "walker_poses", "plot_persistence", "plot_speed_deficit",
+    "plot_walks",
     # concept, optimizer, terrains, horizons
     "plot_concept", "plot_horizon_view", "plot_trajectories", "plot_planner_diagram",
     "constraint_jacobian_pattern", "plot_constraint_sparsity", "terrain_strip", "plot_terrain_strip",
