@@ -19,7 +19,6 @@ from bs4 import BeautifulSoup
 
 from book_sources import ROOT, chapter_files, figure_cells, load_notebook, rendered_code_cells
 
-pytestmark = pytest.mark.book
 
 
 @pytest.fixture(scope="module")
