@@ -3,6 +3,7 @@ import doctest
 import importlib
 import pkgutil
 
+import matplotlib.pyplot as plt
 import pytest
 
 import walklib
@@ -14,4 +15,5 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(walklib.__path__, "walkli
 def test_examples(name):
     module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    plt.close("all")  # plotting examples leave their figures open
     assert result.failed == 0, f"{result.failed} docstring example(s) failed in {name}"
