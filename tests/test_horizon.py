@@ -72,9 +72,10 @@ def test_short_horizons_cost_more(sweeps, terrain_name):
 
 @pytest.mark.parametrize("bad", [0, -3, 2.5, "8", True])
 def test_bad_horizons(bad):
-    with pytest.raises(ValueError, match=f"horizon must be a whole number of steps >= 1, got {bad!r}"):
+    wrong = TypeError if isinstance(bad, (str, bool)) else ValueError  # a wrong type, or a wrong value
+    with pytest.raises(wrong, match=f"horizon must be a whole number of steps >= 1, got {bad!r}"):
         plan("U", strategy="horizon", horizon=bad)
-    with pytest.raises(ValueError, match="horizon must be a whole number"):
+    with pytest.raises(wrong, match="horizon must be a whole number"):
         horizon_sweep("U", horizons=[bad], progress=False)
 
 

@@ -76,7 +76,8 @@ def test_a_longer_stepping_walker_can_take_a_bigger_step():
 
 
 def test_step_beyond_alpha_is_rejected():
-    with pytest.raises(ValueError, match=r"needs a landing angle of \+0\.412 rad, beyond the walker's alpha=0\.410"):
+    with pytest.raises(ValueError, match=r"the height change of \+0\.3191 L at step i=0 needs a landing angle of "
+                                         r"\+0\.4118\d+ rad, at or beyond the walker's alpha = 0\.410000 rad"):
         Terrain.from_heights([0.3191]).deltas()
 
 

@@ -60,5 +60,5 @@ def test_walker_is_frozen_and_validated():
         Walker(midstance_speed=-0.1)
     with pytest.raises(ValueError, match="Walker alpha must be a positive finite number, got nan"):
         Walker(alpha=float("nan"))
-    with pytest.raises(ValueError, match="speed must be positive"):
+    with pytest.raises(ValueError, match=r"speed must be a positive finite number \(m/s\), got 0.0."):
         Walker.from_si(speed=0.0)

@@ -1,15 +1,19 @@
 """The ``walklib`` command line: ``walklib plan``, ``walklib sweep``, ``walklib reproduce``.
 
-Every error prints one line on stderr and exits with status 2; no traceback.
+Every error prints one line on stderr and exits with status 2; no traceback. Ctrl-C prints
+``walklib: interrupted`` and exits with status 130. CasADi's own WARNING lines never reach
+the terminal (the solvers are configured quiet, and any line that still comes is dropped).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import sys
 
 from .errors import PlanError
+from .interrupt import EXIT_INTERRUPTED
 from .terrain import PAD, Terrain
 from .walker import ALPHA, MIDSTANCE_SPEED, Walker
 
@@ -42,6 +46,9 @@ def _add_terrain_and_walker(p: argparse.ArgumentParser):
                        help='a paper terrain: level, U, D, UD, D&UD (or DUD), P, C1, C2')
     where.add_argument("--heights", type=_heights, metavar="H1,H2,...",
                        help="absolute heights (leg lengths) of the uneven footfalls; negative: --heights=-0.05,0")
+    where.add_argument("--heights-file", metavar="FILE",
+                       help="the same heights from a file: one per line, or a CSV with a 'height' column; "
+                            "- reads standard input")
     p.add_argument("--alpha", type=float, default=ALPHA, help=f"half inter-leg angle, rad (default {ALPHA})")
     p.add_argument("--midstance-speed", type=float, default=MIDSTANCE_SPEED,
                    help=f"nominal mid-stance speed, sqrt(gL) (default {MIDSTANCE_SPEED})")
@@ -71,6 +78,9 @@ def _terrain_walker(args) -> tuple[Terrain, Walker]:
     walker = Walker(alpha=args.alpha, midstance_speed=args.midstance_speed)
     if args.terrain is not None:
         terrain = Terrain.named(args.terrain, pad=args.pad)
+    elif args.heights_file is not None:
+        from .terrain_io import terrain_from_file
+        terrain = terrain_from_file(args.heights_file, pad=args.pad)
     else:
         terrain = Terrain.from_heights(args.heights, pad=args.pad)
     terrain.deltas(walker)  # validate against this walker's step length now
@@ -80,7 +90,8 @@ def _terrain_walker(args) -> tuple[Terrain, Walker]:
 def _cmd_plan(args) -> None:
     from .plan import plan
     terrain, walker = _terrain_walker(args)
-    strategy = args.strategy or ("horizon" if args.horizon is not None else "min-work")
+    strategy = args.strategy if args.strategy is not None else (
+        "horizon" if args.horizon is not None else "min-work")
     result = plan(terrain, walker, strategy=strategy, horizon=args.horizon)
     if args.json:
         print(json.dumps(_finite(result.to_dict()), indent=2))
@@ -136,20 +147,64 @@ def main(argv=None) -> int:
     from .datasets import DataError
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
-        {"plan": _cmd_plan, "sweep": _cmd_sweep, "reproduce": _cmd_reproduce}[args.command](args)
+        with _without_casadi_warnings():
+            args = parser.parse_args(argv)
+            {"plan": _cmd_plan, "sweep": _cmd_sweep, "reproduce": _cmd_reproduce}[args.command](args)
     except (_UsageError, ValueError, PlanError, DataError) as e:
-        print(f"walklib: error: {e}", file=sys.stderr)
+        _error(f"walklib: error: {e}")
         return EXIT_ERROR
     except BrokenPipeError:  # output piped into e.g. `head`
         return 0
     except KeyboardInterrupt:
-        print("walklib: interrupted", file=sys.stderr)
+        _error("walklib: interrupted")
+        return EXIT_INTERRUPTED
+    except MemoryError:
+        _error("walklib: error: out of memory; plan a shorter terrain (fewer footfalls, smaller --pad)")
         return EXIT_ERROR
     except Exception as e:  # last resort: never show a traceback
-        print(f"walklib: internal error: {type(e).__name__}: {e} (please report it)", file=sys.stderr)
+        _error(f"walklib: internal error: {type(e).__name__}: {e} (please report it)")
         return EXIT_ERROR
     return 0
+
+
+def _error(message: str) -> None:
+    """Print one line on stderr: the message's own line breaks (e.g. CasADi's) are flattened."""
+    print(" ".join(message.split()), file=sys.stderr)
+
+
+class _DropCasadiWarnings:
+    """A stderr that passes everything through except CasADi's ``CasADi - ... WARNING(...)`` lines."""
+
+    def __init__(self, stream):
+        self._stream, self._pending = stream, ""
+
+    def write(self, text: str) -> int:
+        self._pending += text
+        *lines, self._pending = self._pending.split("\n")
+        for line in lines:
+            if not (line.startswith("CasADi - ") and "WARNING" in line):
+                self._stream.write(line + "\n")
+        return len(text)
+
+    def flush(self) -> None:
+        if self._pending and not self._pending.startswith("CasADi - "):
+            self._stream.write(self._pending)
+            self._pending = ""
+        self._stream.flush()
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def _without_casadi_warnings():
+    original = sys.stderr
+    sys.stderr = _DropCasadiWarnings(original)
+    try:
+        yield
+    finally:
+        sys.stderr.flush()
+        sys.stderr = original
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -23,9 +23,12 @@ Conventions of the tables returned here: ``terrain`` uses the paper's names
 ``subject`` is 1-based within an experimental set, and step index ``i`` is 0
 at the first uneven footfall (the row whose time is 0 in the files).
 """
+import contextlib
 import functools
 import hashlib
+import logging
 import os
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -108,6 +111,22 @@ def _verify(path):
     return path
 
 
+_POOCH_LOG_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _quiet_pooch():
+    """Silence pooch's INFO log lines for the duration of one download (thread-safe)."""
+    logger = pooch.get_logger()
+    with _POOCH_LOG_LOCK:
+        level = logger.level
+        logger.setLevel(logging.WARNING)
+        try:
+            yield
+        finally:
+            logger.setLevel(level)
+
+
 def _download(filename):
     cache = Path(os.environ.get("WALKLIB_CACHE_DIR") or pooch.os_cache("walklib"))
     target = cache / filename
@@ -115,8 +134,9 @@ def _download(filename):
         return _verify(target)
     url = (os.environ.get("WALKLIB_DATA_URL") or DEFAULT_URL).rstrip("/") + "/" + filename
     try:
-        pooch.retrieve(url, known_hash="sha256:" + SHA256[filename], fname=filename,
-                       path=cache, progressbar=False)
+        with _quiet_pooch():  # no "Downloading ..." line: success is silent, failure one DataError
+            pooch.retrieve(url, known_hash="sha256:" + SHA256[filename], fname=filename,
+                           path=cache, progressbar=False)
     except ValueError as err:  # pooch: hash of the downloaded file does not match
         raise DataError(
             f"{filename} downloaded from {url} does not have the expected SHA-256 "

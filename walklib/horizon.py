@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import nlp, stepmap
+from . import nlp, stepmap, validation
 from .errors import PlanError
 from .terrain import Terrain
 from .walker import Walker
@@ -27,18 +27,14 @@ def check_horizon(horizon) -> int:
 
     Examples
     --------
-    >>> check_horizon(8)
-    8
+    >>> check_horizon(8), check_horizon(np.int64(8)), check_horizon(np.float32(8.0))
+    (8, 8, 8)
     >>> check_horizon(0)
     Traceback (most recent call last):
     ...
     ValueError: horizon must be a whole number of steps >= 1, got 0.
     """
-    if isinstance(horizon, (bool, np.bool_)) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
-        if isinstance(horizon, float) and horizon.is_integer() and horizon >= 1:
-            return int(horizon)
-        raise ValueError(f"horizon must be a whole number of steps >= 1, got {horizon!r}.")
-    return int(horizon)
+    return validation.whole(horizon, "horizon", minimum=1, what="steps")
 
 
 def receding_horizon(terrain: Terrain, walker: Walker, horizon, warm_start: bool = True) -> np.ndarray:
@@ -54,6 +50,11 @@ def receding_horizon(terrain: Terrain, walker: Walker, horizon, warm_start: bool
     m = check_horizon(horizon)
     deltas = terrain.deltas(walker)
     n, T, V = len(terrain), walker.step_time, walker.midstance_speed
+    if n == 1 and m >= 2:
+        raise PlanError(f"a {m}-step horizon cannot end a 1-step walk at nominal speed and time: one push-off "
+                        "cannot meet both", status="too few steps",
+                        hint="pad the terrain with level steps (pad=6; on the command line --pad 6), "
+                             "or use horizon 1 (nominal time only)")
     impulses = np.empty(n)
     v, elapsed, x_prev = V, 0.0, None
     k = 0
@@ -65,7 +66,7 @@ def receding_horizon(terrain: Terrain, walker: Walker, horizon, warm_start: bool
                         x0=x0)
         execute = h if k + h == n else 1  # the horizon covers the rest of the walk: run the plan out
         for j in range(execute):
-            s = stepmap.step(v, sol.impulses[j], deltas[k + j], walker.alpha)
+            s = stepmap.step(v, float(sol.impulses[j]), float(deltas[k + j]), walker.alpha)
             if not np.isfinite(s.next_midstance_speed):
                 raise PlanError(f"the {m}-step horizon plan falls back at step i={k + j - terrain.pad}",
                                 status="fell back", hint="use a longer horizon")

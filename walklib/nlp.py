@@ -25,15 +25,16 @@ True
 """
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
 
-from . import stepmap
+from . import stepmap, validation
 from .errors import PlanError
+from .interrupt import casadi_interrupts
+from .solvercache import CASADI_LOCK, SolverCache
 
 # Smallest mid-stance speed the optimizer may visit (sqrt(gL)); keeps 1/v finite.
 MIN_MIDSTANCE_SPEED = 1e-3
@@ -41,15 +42,23 @@ MIN_MIDSTANCE_SPEED = 1e-3
 RISE_MARGIN = 1e-6
 # Constraint tolerance used to accept a solution after re-simulating it.
 FEASIBILITY_TOL = 1e-7
+#: Longest window solved by SQP (qrqp). The SQP's QP solves grow superlinearly with the number of
+#: steps (0.5 ms at 28 steps, 0.15 s at 400, 2.5 s at 500), IPOPT's sparse (MUMPS) solves linearly
+#: but with a larger constant (2 ms at 28 steps); longer windows go to IPOPT on a mapped
+#: formulation whose build time is linear too. Crossover measured in benchmarks/bench_scaling.py.
+SQP_MAX_STEPS = 128
 
+# Quiet solvers: no banners, no per-iteration lines, and no CasADi WARNING lines on stderr for
+# evaluations that hit a NaN or Inf on the way (the status says whether the solve succeeded).
+# The parametric multipliers (lam_p) are not used, and computing them only adds warnings.
+_QUIET = {"print_time": False, "error_on_fail": False, "show_eval_warnings": False, "calc_lam_p": False}
 _SQP_OPTIONS = {
-    "qpsol": "qrqp",
+    **_QUIET, "qpsol": "qrqp",
     "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
-    "print_time": False, "print_header": False, "print_iteration": False, "print_status": False,
-    "error_on_fail": False, "max_iter": 100, "tol_pr": 1e-10, "tol_du": 1e-9,
+    "print_header": False, "print_iteration": False, "print_status": False,
+    "max_iter": 100, "tol_pr": 1e-10, "tol_du": 1e-9,
 }
-_IPOPT_OPTIONS = {"print_time": False, "error_on_fail": False,
-                  "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 500}}
+_IPOPT_OPTIONS = {**_QUIET, "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 500}}
 
 
 @dataclass(frozen=True)
@@ -73,9 +82,17 @@ class Window:
     end_speed: bool = True
     total_time: bool = True
 
+    def __post_init__(self):
+        object.__setattr__(self, "n", validation.whole(self.n, "window length n", minimum=1, what="steps"))
+        if self.objective not in ("work", "timing"):
+            raise ValueError(f"unknown objective {self.objective!r}: use 'work' or 'timing'.")
+
 
 #: Running count of solves, by method, for benchmarks (``walklib.nlp.SOLVES["sqpmethod"]``).
 SOLVES = {"sqpmethod": 0, "ipopt": 0}
+
+#: The built solvers, bounded (see :mod:`walklib.solvercache` for the bounds and the lock).
+CACHE = SolverCache()
 
 
 class Solution(NamedTuple):
@@ -84,42 +101,96 @@ class Solution(NamedTuple):
     status: str
 
 
-@functools.lru_cache(maxsize=None)
-def build(window: Window, method: str = "sqpmethod"):
+def methods(n: int) -> tuple:
+    """The solvers tried, in order, on a window of ``n`` steps.
+
+    Examples
+    --------
+    >>> methods(28), methods(1000)
+    (('sqpmethod', 'ipopt'), ('ipopt',))
+    """
+    return ("sqpmethod", "ipopt") if n <= SQP_MAX_STEPS else ("ipopt",)
+
+
+def build(window: Window, method: str = "sqpmethod", mapped: bool | None = None):
     """Build (once, then cached) the CasADi solver of a window shape.
+
+    Parameters
+    ----------
+    window : Window
+    method : {"sqpmethod", "ipopt"}
+    mapped : bool, optional
+        Formulate the steps as one CasADi function mapped over the window (MX), whose
+        build time grows linearly with the number of steps, instead of one expression graph
+        (SX), which evaluates faster but builds superlinearly. Default: mapped for IPOPT
+        windows longer than :data:`SQP_MAX_STEPS`.
+
+    The solver is shared: call it only from one thread, or while holding
+    :data:`walklib.solvercache.CASADI_LOCK` (:func:`solve` does).
+    ``build.cache_info()`` and ``build.cache_clear()`` inspect and empty the cache.
 
     Examples
     --------
     >>> build(Window(4)) is build(Window(4))
     True
     """
+    if method not in SOLVES:
+        raise ValueError(f"unknown method {method!r}: use 'sqpmethod' or 'ipopt'.")
+    if mapped is None:
+        mapped = method == "ipopt" and window.n > SQP_MAX_STEPS
+    return CACHE.get((window, method, bool(mapped)), window.n,
+                     lambda: _build_solver(window, method, bool(mapped)))
+
+
+build.cache_info = CACHE.info
+build.cache_clear = CACHE.clear
+
+
+def _step_residuals(v_start, impulse, vplus, v, delta, alpha):
+    """One step's two shooting constraints and its time, from :mod:`walklib.stepmap`'s formulas.
+
+    Elementwise: the same code serves one step (scalars, mapped formulation) and every step of
+    a window at once (vectors). The mid-stance relation is imposed squared, so no square root
+    of a negative number is ever taken.
+    """
+    v_minus = stepmap.pre_transition_speed(v_start, delta, alpha)
+    g_post = vplus - stepmap.post_transition_speed(v_minus, impulse, alpha)
+    g_mid = v ** 2 - stepmap.midstance_speed_squared(vplus, delta, alpha)
+    tau = stepmap.fall_time(v_start, delta, alpha) + stepmap.rise_time(v, delta, alpha)
+    return g_post, g_mid, tau
+
+
+def _problem(window: Window, mapped: bool) -> dict:
     n = window.n
-    P, vplus, v = ca.SX.sym("P", n), ca.SX.sym("vplus", n), ca.SX.sym("v", n)
-    delta, v0, v_end, budget, alpha, T = (ca.SX.sym(s, k) for s, k in (
-        ("delta", n), ("v0", 1), ("v_end", 1), ("budget", 1), ("alpha", 1), ("T", 1)))
-    g, tau = [], []
-    v_start = v0
-    for k in range(n):
-        v_minus = stepmap.pre_transition_speed(v_start, delta[k], alpha)
-        g.append(vplus[k] - stepmap.post_transition_speed(v_minus, P[k], alpha))
-        g.append(v[k] ** 2 - stepmap.midstance_speed_squared(vplus[k], delta[k], alpha))
-        tau.append(stepmap.fall_time(v_start, delta[k], alpha) + stepmap.rise_time(v[k], delta[k], alpha))
-        v_start = v[k]
-    tau = ca.vertcat(*tau)
+    sym = ca.MX.sym if mapped else ca.SX.sym
+    P, vplus, v, delta = sym("P", n), sym("vplus", n), sym("v", n), sym("delta", n)
+    v0, v_end, budget, alpha, T = (sym(s) for s in ("v0", "v_end", "budget", "alpha", "T"))
+    v_start = ca.vertcat(v0, v[:n - 1]) if n > 1 else v0  # v[:0] would be 1x0, not empty
+    if mapped:
+        scalars = [ca.SX.sym(s) for s in ("v_start", "P", "vplus", "v", "delta", "alpha")]
+        one_step = ca.Function("step", scalars, list(_step_residuals(*scalars))).map(n)
+        outputs = one_step(v_start.T, P.T, vplus.T, v.T, delta.T, alpha)
+        g_post, g_mid, tau = (out.T for out in outputs)
+    else:
+        g_post, g_mid, tau = _step_residuals(v_start, P, vplus, v, delta, alpha)
+    g = [ca.vec(ca.horzcat(g_post, g_mid).T)]  # step by step: g_post_0, g_mid_0, g_post_1, ...
     if window.end_speed:
         g.append(v[n - 1] - v_end)
     if window.total_time:
         g.append(ca.sum1(tau) - budget)
     if window.objective == "work":
         f = ca.sum1(stepmap.pushoff_work(P))
-    elif window.objective == "timing":
-        f = ca.sumsqr(tau - T)
     else:
-        raise ValueError(f"unknown objective {window.objective!r}: use 'work' or 'timing'.")
-    problem = {"x": ca.vertcat(P, vplus, v), "p": ca.vertcat(delta, v0, v_end, budget, alpha, T),
-               "f": f, "g": ca.vertcat(*g)}
-    options = _SQP_OPTIONS if method == "sqpmethod" else _IPOPT_OPTIONS
-    return ca.nlpsol(f"window{n}_{window.objective}_{method}", method, problem, options)
+        f = ca.sumsqr(tau - T)
+    return {"x": ca.vertcat(P, vplus, v), "p": ca.vertcat(delta, v0, v_end, budget, alpha, T),
+            "f": f, "g": ca.vertcat(*g)}
+
+
+def _build_solver(window: Window, method: str, mapped: bool):
+    with CASADI_LOCK:
+        options = _SQP_OPTIONS if method == "sqpmethod" else _IPOPT_OPTIONS
+        name = f"window{window.n}_{window.objective}_{method}" + ("_mapped" if mapped else "")
+        return ca.nlpsol(name, method, _problem(window, mapped), options)
 
 
 def initial_guess(n: int, walker) -> np.ndarray:
@@ -130,7 +201,10 @@ def initial_guess(n: int, walker) -> np.ndarray:
 
 def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: float,
           x0=None) -> Solution:
-    """Solve one window: SQP (qrqp) first, IPOPT if SQP fails.
+    """Solve one window: SQP (qrqp) first, IPOPT if SQP fails; IPOPT alone on long windows.
+
+    Thread-safe: the solver runs while holding :data:`~walklib.solvercache.CASADI_LOCK`.
+    Ctrl-C during the solve raises ``KeyboardInterrupt``.
 
     Raises
     ------
@@ -139,21 +213,31 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
     """
     n = window.n
     delta = np.asarray(delta, dtype=float)
+    if delta.shape != (n,):
+        raise ValueError(f"a window of {n} steps needs {n} landing angles, got shape {delta.shape}.")
+    for end, speed in (("start", v0), ("end", v_end)):
+        if not speed >= MIN_MIDSTANCE_SPEED:
+            raise PlanError(f"the {end} mid-stance speed {speed!r} sqrt(gL) is below the optimizer's smallest, "
+                            f"{MIN_MIDSTANCE_SPEED}", status="speed too low",
+                            hint="use a walker with a higher mid-stance speed")
     lbx = np.concatenate([np.zeros(n), walker.alpha + delta + RISE_MARGIN, np.full(n, MIN_MIDSTANCE_SPEED)])
     x0 = initial_guess(n, walker) if x0 is None else np.asarray(x0, dtype=float)
     x0 = np.maximum(x0, lbx + 1e-9)
     p = np.concatenate([delta, [v0, v_end, time_budget, walker.alpha, walker.step_time]])
     status = ""
-    for method in ("sqpmethod", "ipopt"):
-        solver = build(window, method)
-        result = solver(x0=x0, p=p, lbx=lbx, ubx=np.inf, lbg=0, ubg=0)
-        SOLVES[method] += 1
-        stats = solver.stats()
+    for method in methods(n):
+        with CASADI_LOCK, casadi_interrupts():
+            solver = build(window, method)
+            result = solver(x0=x0, p=p, lbx=lbx, ubx=np.inf, lbg=0, ubg=0)
+            stats = solver.stats()
+            x = np.array(result["x"], dtype=float).ravel()
+            del result, solver  # CasADi objects die while the lock is held
+            SOLVES[method] += 1
         status = str(stats.get("return_status", "unknown"))
         if stats.get("success", False):
-            x = np.asarray(result["x"]).ravel()
             return Solution(impulses=x[:n].copy(), x=x, status=status)
     raise PlanError(
         f"the optimizer found no {window.objective}-optimal plan over {n} steps", status=status,
-        hint="check that the terrain is walkable (smaller height changes), use a longer horizon, "
-             "or a walker with a higher mid-stance speed")
+        hint="check that the terrain is walkable (smaller height changes), give it more level steps "
+             "before and after the uneven ones (pad=..., on the command line --pad), use a longer "
+             "horizon, or a walker with a higher mid-stance speed")

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import stepmap
-from .walker import Walker
+from . import stepmap, validation
+from .solvercache import CASADI_LOCK
+from .walker import Walker, as_walker
 
 
 @dataclass(frozen=True)
@@ -56,9 +57,9 @@ def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: f
     >>> bool(p.steps.energy_fraction.iloc[7] < 0.01)   # paper: < 1 % after seven steps
     True
     """
-    walker = walker or Walker()
-    if not (isinstance(n_steps, int) and n_steps >= 1):
-        raise ValueError(f"n_steps must be a whole number >= 1, got {n_steps!r}.")
+    walker = as_walker(walker)
+    n_steps = validation.whole(n_steps, "n_steps", minimum=1)
+    perturbation = validation.real(perturbation, "perturbation", "sqrt(gL)")
     if not (0 < perturbation < walker.midstance_speed):
         raise ValueError(f"perturbation must be between 0 and the mid-stance speed, got {perturbation!r}.")
     V, P = walker.midstance_speed, walker.pushoff_impulse
@@ -79,6 +80,10 @@ def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: f
 def _carry_fraction(walker: Walker) -> float:
     """d(next mid-stance speed)/d(mid-stance speed) at the nominal gait, by CasADi's exact derivative."""
     import casadi as ca
-    v = ca.SX.sym("v")
-    nxt = stepmap.step(v, walker.pushoff_impulse, 0.0, walker.alpha).next_midstance_speed
-    return float(ca.Function("dv", [v], [ca.jacobian(nxt, v)])(walker.midstance_speed))
+    with CASADI_LOCK:  # CasADi symbols are not thread-safe (walklib.solvercache)
+        v = ca.SX.sym("v")
+        nxt = stepmap.step(v, walker.pushoff_impulse, 0.0, walker.alpha).next_midstance_speed
+        derivative = ca.Function("dv", [v], [ca.jacobian(nxt, v)])
+        carry = float(derivative(walker.midstance_speed))
+        del v, nxt, derivative
+    return carry

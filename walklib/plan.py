@@ -9,9 +9,9 @@ import pandas as pd
 from . import strategies
 from .errors import PlanError
 from .horizon import check_horizon, receding_horizon
-from .simulate import STEP_COLUMNS, simulate
+from .simulate import STEP_COLUMNS, table, walk_arrays
 from .terrain import Terrain
-from .walker import Walker
+from .walker import Walker, as_walker
 
 STRATEGIES = {
     "min-work": strategies.min_work,
@@ -120,6 +120,8 @@ def plan(terrain: Terrain | str, walker: Walker | None = None, strategy: str = "
 
     Raises
     ------
+    TypeError
+        For a terrain that is not a Terrain or a name, a walker that is not a Walker.
     ValueError
         For an unknown strategy, a bad horizon or an invalid terrain.
     PlanError
@@ -133,11 +135,9 @@ def plan(terrain: Terrain | str, walker: Walker | None = None, strategy: str = "
     >>> bool(abs(p.total_time - p.nominal_time) < 1e-6)
     True
     """
-    if isinstance(terrain, str):
-        terrain = Terrain.named(terrain)
-    walker = walker or Walker()
-    if strategy not in STRATEGIES:
-        raise ValueError(f"unknown strategy {strategy!r}: choose one of {', '.join(STRATEGIES)}.")
+    terrain = as_terrain(terrain)
+    walker = as_walker(walker)
+    strategy = _check_strategy(strategy)
     if strategy == "horizon":
         if horizon is None:
             raise ValueError("strategy 'horizon' needs a horizon length: plan(..., horizon=8).")
@@ -145,24 +145,64 @@ def plan(terrain: Terrain | str, walker: Walker | None = None, strategy: str = "
     elif horizon is not None:
         raise ValueError(f"a horizon is only used by strategy 'horizon', not {strategy!r}.")
     impulses = STRATEGIES[strategy](terrain, walker, horizon)
-    steps = simulate(terrain, impulses, walker)
-    result = Plan(steps=steps, terrain=terrain, walker=walker, strategy=strategy, horizon=horizon)
-    _check_constraints(result)
-    return result
+    columns = walk_arrays(terrain, impulses, walker)
+    _check_constraints(strategy, horizon, terrain, walker, columns)
+    return Plan(steps=table(columns), terrain=terrain, walker=walker, strategy=strategy, horizon=horizon)
 
 
-def _check_constraints(p: Plan) -> None:
+def as_terrain(terrain) -> Terrain:
+    """A Terrain, or the paper's terrain of that name; TypeError for anything else.
+
+    Examples
+    --------
+    >>> as_terrain("U") is Terrain.named("U")
+    True
+    >>> as_terrain([0.1, 0.2])
+    Traceback (most recent call last):
+    ...
+    TypeError: terrain must be a walklib.Terrain or the name of one of the paper's terrains, got [0.1, 0.2] of type list: for your own heights pass Terrain.from_heights([0.1, 0.2]).
+    """
+    if isinstance(terrain, str):
+        return Terrain.named(terrain)
+    if not isinstance(terrain, Terrain):
+        example = "[0.05, 0.1, 0.0]"
+        if isinstance(terrain, (list, tuple, np.ndarray)) and 0 < np.size(terrain) <= 8:
+            example = repr(list(np.ravel(terrain).tolist()))
+        raise TypeError(f"terrain must be a walklib.Terrain or the name of one of the paper's terrains, got "
+                        f"{_short(terrain)} of type {type(terrain).__name__}: for your own heights pass "
+                        f"Terrain.from_heights({example}).")
+    return terrain
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _check_strategy(strategy) -> str:
+    choices = ", ".join(STRATEGIES)
+    if not isinstance(strategy, str):
+        raise TypeError(f"strategy must be a string, one of {choices}; got {strategy!r}.")
+    if strategy == "":
+        raise ValueError(f"the strategy is empty: choose one of {choices}.")
+    if strategy not in STRATEGIES:
+        raise ValueError(f"unknown strategy {strategy!r}: choose one of {choices}.")
+    return strategy
+
+
+def _check_constraints(strategy, horizon, terrain, walker, columns) -> None:
     """Never return a plan that breaks its own promises: re-check them on the simulated walk."""
-    end_error = abs(float(p.steps.midstance_speed.iloc[-1]) - p.walker.midstance_speed)
-    time_error = abs(p.total_time - p.nominal_time)
+    speeds, times = columns["midstance_speed"], columns["step_time"]
+    end_error = abs(float(speeds[-1]) - walker.midstance_speed)
+    time_error = abs(float(times.sum()) - len(times) * walker.step_time)
     broken = []
-    if p.strategy in _ENDS_NOMINAL and end_error > CONSTRAINT_TOL and not (
-            p.strategy == "horizon" and p.horizon == 1):
+    if strategy in _ENDS_NOMINAL and end_error > CONSTRAINT_TOL and not (
+            strategy == "horizon" and horizon == 1):
         broken.append(f"final mid-stance speed off nominal by {end_error:.2e}")
-    if p.strategy in _NOMINAL_TIME and time_error > CONSTRAINT_TOL:
+    if strategy in _NOMINAL_TIME and time_error > CONSTRAINT_TOL:
         broken.append(f"total time off nominal by {time_error:.2e}")
     if broken:
-        raise PlanError(f"the {p.strategy} plan for terrain {p.terrain_name!r} breaks its constraints: "
+        raise PlanError(f"the {strategy} plan for terrain {terrain.name!r} breaks its constraints: "
                         + "; ".join(broken), status="constraint violation",
                         hint="report this terrain; try IPOPT-friendly smaller height changes")
 

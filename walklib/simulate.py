@@ -7,7 +7,7 @@ import pandas as pd
 from . import stepmap
 from .errors import PlanError
 from .terrain import Terrain
-from .walker import Walker
+from .walker import Walker, as_walker
 
 #: Columns of a plan's per-step table, and their units (dimensionless: M = g = L = 1).
 STEP_COLUMNS = {
@@ -45,37 +45,57 @@ def simulate(terrain: Terrain, impulses, walker: Walker | None = None,
     >>> bool(np.allclose(steps.midstance_speed, w.midstance_speed))
     True
     """
-    walker = walker or Walker()
+    return table(walk_arrays(terrain, impulses, walker, v0))
+
+
+def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
+                v0: float | None = None) -> dict:
+    """The per-step columns of :func:`simulate` as NumPy arrays (no DataFrame), in order.
+
+    Raises
+    ------
+    PlanError
+        If the walker cannot reach mid-stance on some step (it falls back).
+
+    Examples
+    --------
+    >>> w = Walker()
+    >>> cols = walk_arrays(Terrain.named("U"), [w.pushoff_impulse] * 13, w)
+    >>> list(cols) == list(STEP_COLUMNS), bool(cols["time_gain"][-1] < 0)   # the up-step costs time
+    (True, True)
+    """
+    walker = as_walker(walker)
     deltas = terrain.deltas(walker)
-    impulses = np.asarray(impulses, dtype=float)
+    impulses = np.array(impulses, dtype=float)  # a copy: the table must not change with the caller's array
     if impulses.shape != deltas.shape:
         raise ValueError(f"need one push-off per step: {len(deltas)} steps, got {impulses.size} impulses.")
     n = len(deltas)
-    rows = {c: np.empty(n) for c in ("midstance_speed", "step_time", "pushoff_work", "collision_work")}
-    v = walker.midstance_speed if v0 is None else v0
-    for k in range(n):
-        s = stepmap.step(v, impulses[k], deltas[k], walker.alpha)
-        if not np.isfinite(s.next_midstance_speed):
-            raise PlanError(
-                f"the walker cannot reach mid-stance after footfall i={k - terrain.pad} of terrain "
-                f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed):.3f} does not "
-                f"carry it past the landing angle (it falls back)", status="fell back",
-                hint="push off harder before the step (strategy 'min-work'), or lower the step")
-        v = s.next_midstance_speed
-        rows["midstance_speed"][k], rows["step_time"][k] = v, s.step_time
-        rows["pushoff_work"][k], rows["collision_work"][k] = s.pushoff_work, s.collision_work
+    s = stepmap.walk(walker.midstance_speed if v0 is None else v0, impulses, deltas, walker.alpha)
+    fell = np.flatnonzero(~np.isfinite(s.next_midstance_speed))
+    if fell.size:
+        k = int(fell[0])
+        raise PlanError(
+            f"the walker cannot reach mid-stance after footfall i={k - terrain.pad} of terrain "
+            f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed[k]):.3f} does not "
+            f"carry it past the landing angle (it falls back)", status="fell back",
+            hint="push off harder before the step (strategy 'min-work'), or lower the step")
     lengths = terrain.horizontal_step_lengths(walker)
-    tau = rows["step_time"]
+    tau = s.step_time
     # Stride speed ending at footfall k: the step before the walk counts as nominal.
     prev_len = np.concatenate([[walker.step_length], lengths[:-1]])
     prev_tau = np.concatenate([[walker.step_time], tau[:-1]])
-    table = pd.DataFrame({
+    return {
         "i": terrain.i, "height": np.asarray(terrain.heights), "delta": deltas,
-        "pushoff_impulse": impulses, "pushoff_work": rows["pushoff_work"],
-        "collision_work": rows["collision_work"], "step_time": tau,
-        "midstance_speed": rows["midstance_speed"],
+        "pushoff_impulse": impulses, "pushoff_work": s.pushoff_work,
+        "collision_work": s.collision_work, "step_time": tau,
+        "midstance_speed": s.next_midstance_speed,
         "stride_speed": (lengths + prev_len) / (tau + prev_tau),
         "time_gain": walker.step_time * np.arange(1, n + 1) - np.cumsum(tau),
-    })
-    table.attrs["units"] = dict(STEP_COLUMNS)
-    return table
+    }
+
+
+def table(columns: dict) -> pd.DataFrame:
+    """The per-step DataFrame of :func:`walk_arrays`' columns, with their units in ``attrs["units"]``."""
+    steps = pd.DataFrame(columns, copy=False)
+    steps.attrs["units"] = dict(STEP_COLUMNS)
+    return steps

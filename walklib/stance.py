@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import stepmap
+from . import stepmap, validation
 
 
 def stance_trajectory(plan, samples_per_step: int = 25) -> pd.DataFrame:
@@ -39,6 +39,11 @@ def stance_trajectory(plan, samples_per_step: int = 25) -> pd.DataFrame:
     >>> bool(abs(traj.t.iloc[-1] - plan("U").total_time) < 1e-9)
     True
     """
+    from .plan import Plan
+    if not isinstance(plan, Plan):
+        raise TypeError(f"stance_trajectory needs a walklib.Plan, got {type(plan).__name__}: "
+                        "pass the result of walklib.plan(...).")
+    samples_per_step = validation.whole(samples_per_step, "samples_per_step", minimum=2)
     w, steps = plan.walker, plan.steps
     lengths = plan.terrain.horizontal_step_lengths(w)
     rows, t0, foot_x, foot_y, v = [], 0.0, 0.0, 0.0, w.midstance_speed

@@ -1,8 +1,9 @@
 """The step-to-step map of the inverted-pendulum walker (paper eqs 1-6).
 
 Every formula of the model lives here exactly once. Each function works on
-Python floats, NumPy arrays and CasADi symbols alike, so the same expressions
-drive the simulation, the plots and the optimizer.
+Python floats (evaluated with :mod:`math`, the fast path), NumPy arrays and
+CasADi symbols alike, so the same expressions drive the simulation, the plots
+and the optimizer. :func:`walk` applies the map step after step.
 
 Units are dimensionless (M = g = L = 1): speeds in sqrt(gL), times in
 sqrt(L/g), work in MgL. The pendulum is linearized (theta'' = theta), as in
@@ -23,6 +24,8 @@ One *step* runs from one mid-stance (stance leg vertical) to the next:
 """
 from __future__ import annotations
 
+import math
+from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
@@ -33,24 +36,45 @@ except ImportError:  # pragma: no cover
     _ca = None
 
 
+_CA_TYPES = (_ca.SX, _ca.MX, _ca.DM) if _ca is not None else ()
+# The three ways to evaluate a formula: Python floats (the fast path for a walk re-simulated
+# step by step), NumPy arrays, CasADi symbols. The formulas below are written once for all three.
+_MATH = SimpleNamespace(sqrt=math.sqrt, asinh=math.asinh, cos=math.cos, sin=math.sin)
+_NUMPY = SimpleNamespace(sqrt=np.sqrt, asinh=np.arcsinh, cos=np.cos, sin=np.sin)
+_CASADI = SimpleNamespace(sqrt=_ca.sqrt, asinh=_ca.asinh, cos=_ca.cos, sin=_ca.sin) if _ca else None
+
+
+def _lib(*args):
+    """math for plain Python floats and ints, CasADi if any argument is symbolic, else NumPy."""
+    lib = _MATH
+    for a in args:
+        kind = type(a)
+        if kind is float or kind is int:
+            continue
+        if isinstance(a, _CA_TYPES):
+            return _CASADI
+        lib = _NUMPY
+    return lib
+
+
 def _is_symbolic(*args) -> bool:
-    return _ca is not None and any(isinstance(a, (_ca.SX, _ca.MX, _ca.DM)) for a in args)
+    return _lib(*args) is _CASADI
 
 
 def _sqrt(x, *like):
-    return _ca.sqrt(x) if _is_symbolic(x, *like) else np.sqrt(x)
+    return _lib(x, *like).sqrt(x)
 
 
 def _asinh(x, *like):
-    return _ca.asinh(x) if _is_symbolic(x, *like) else np.arcsinh(x)
+    return _lib(x, *like).asinh(x)
 
 
 def _cos(x, *like):
-    return _ca.cos(x) if _is_symbolic(x, *like) else np.cos(x)
+    return _lib(x, *like).cos(x)
 
 
 def _sin(x, *like):
-    return _ca.sin(x) if _is_symbolic(x, *like) else np.sin(x)
+    return _lib(x, *like).sin(x)
 
 
 def pre_transition_speed(v, delta, alpha):
@@ -203,15 +227,70 @@ def step(v, impulse, delta, alpha):
     """
     v_minus = pre_transition_speed(v, delta, alpha)
     v_plus = post_transition_speed(v_minus, impulse, alpha)
-    energy = midstance_speed_squared(v_plus, delta, alpha)
-    if _is_symbolic(v, impulse, delta, alpha):
-        v_next = _sqrt(energy, energy)
-    else:
-        # The walker reaches mid-stance only if it rises past the landing angle.
-        reaches = np.asarray(v_plus > alpha + delta)
-        v_next = np.sqrt(np.where(reaches, np.asarray(energy, dtype=float), np.nan))
-        if v_next.ndim == 0:
-            v_next = float(v_next)
+    v_next = _rise_to_midstance(v_plus, delta, alpha)
     tau = fall_time(v, delta, alpha) + rise_time(v_next, delta, alpha)
     return Step(v_next, tau, v_minus, v_plus, pushoff_work(impulse),
                 collision_work(v_minus, impulse, v_plus))
+
+
+def _rise_to_midstance(v_plus, delta, alpha):
+    """Mid-stance speed after the transition; NaN where the walker does not rise past the landing angle."""
+    energy = midstance_speed_squared(v_plus, delta, alpha)
+    lib = _lib(v_plus, delta, alpha)
+    if lib is _CASADI:
+        return _ca.sqrt(energy)
+    # The walker reaches mid-stance only if it rises past the landing angle.
+    if lib is _MATH:
+        return math.sqrt(energy) if v_plus > alpha + delta else math.nan
+    reaches = np.asarray(v_plus > alpha + delta)
+    v_next = np.sqrt(np.where(reaches, np.asarray(energy, dtype=float), np.nan))
+    return float(v_next) if v_next.ndim == 0 else v_next
+
+
+def walk(v0, impulses, deltas, alpha) -> Step:
+    """Walk step after step from mid-stance speed ``v0``: :func:`step` applied to each footfall in turn.
+
+    Each step starts from the mid-stance speed the previous one ended with. The
+    chain of speeds is computed with Python floats (one step is a few scalar
+    operations), then every quantity of every step at once with :func:`step` on arrays.
+
+    Parameters
+    ----------
+    v0 : float
+        Mid-stance speed before the first step (sqrt(gL)).
+    impulses, deltas : array_like
+        Push-off impulse (sqrt(gL)) and landing angle (rad) of each step.
+    alpha : float
+        Half the inter-leg angle (rad).
+
+    Returns
+    -------
+    Step
+        Arrays with one entry per step. From the step on which the walker falls back
+        (cannot reach mid-stance) on, ``next_midstance_speed`` and ``step_time`` are
+        NaN; that step's pre- and post-transition speeds are still given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> vm = pre_transition_speed(0.44, 0.0, 0.41)
+    >>> s = walk(0.44, np.full(3, nominal_impulse(vm, 0.41)), np.zeros(3), 0.41)
+    >>> np.round(s.next_midstance_speed, 6).tolist(), np.round(s.step_time, 4).tolist()
+    ([0.44, 0.44, 0.44], [1.6647, 1.6647, 1.6647])
+    """
+    impulses = np.asarray(impulses, dtype=float)
+    deltas = np.asarray(deltas, dtype=float)
+    if impulses.shape != deltas.shape or deltas.ndim != 1:
+        raise ValueError(f"walk needs one push-off impulse per landing angle (1-D arrays), got shapes "
+                         f"{impulses.shape} and {deltas.shape}.")
+    alpha = float(alpha)
+    pre, post, rise = pre_transition_speed, post_transition_speed, _rise_to_midstance
+    starts, v = [], float(v0)
+    for impulse, delta in zip(impulses.tolist(), deltas.tolist()):
+        if not v > 0:  # fell back on the previous step (NaN), or no speed to start from
+            break
+        starts.append(v)
+        v = rise(post(pre(v, delta, alpha), impulse, alpha), delta, alpha)
+    starts = np.array(starts + [math.nan] * (deltas.size - len(starts)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return step(starts, impulses, deltas, alpha)

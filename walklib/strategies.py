@@ -39,7 +39,7 @@ def reactive(terrain: Terrain, walker: Walker, horizon=None) -> np.ndarray:
     _need_steps(rest, 2, "reactive", "steps after the first uneven footfall")
     v, elapsed = walker.midstance_speed, 0.0
     for k in range(first):
-        s = stepmap.step(v, walker.pushoff_impulse, deltas[k], walker.alpha)
+        s = stepmap.step(v, walker.pushoff_impulse, float(deltas[k]), walker.alpha)
         v, elapsed = s.next_midstance_speed, elapsed + s.step_time
     if not np.isfinite(v):
         raise PlanError("with nominal push-offs the walker falls back before it can react",
@@ -66,4 +66,4 @@ def no_compensation(terrain: Terrain, walker: Walker, horizon=None) -> np.ndarra
 def _need_steps(n: int, minimum: int, strategy: str, what: str = "steps"):
     if n < minimum:
         raise PlanError(f"strategy {strategy!r} needs at least {minimum} {what}, the terrain has {n}",
-                        status="too few steps", hint="pad the terrain with more level steps (pad=6)")
+                        status="too few steps", hint="pad the terrain with more level steps (pad=6; on the command line --pad 6)")

@@ -2,14 +2,15 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterable
 
 import numpy as np
 import pandas as pd
 
 from .horizon import check_horizon
-from .plan import Plan, plan
+from .plan import Plan, as_terrain, plan
 from .terrain import Terrain
-from .walker import Walker
+from .walker import Walker, as_walker
 
 SWEEP_COLUMNS = ("horizon", "total_work", "work_change_percent", "work_per_step", "corr_full")
 
@@ -34,7 +35,8 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
     pandas.DataFrame
         One row per horizon: ``horizon``, ``total_work`` (MgL), ``work_change_percent``,
         ``work_per_step`` (MgL), ``corr_full`` (Pearson correlation of the plan's
-        stride speeds with the full-horizon plan's). With ``return_plans``, a
+        stride speeds with the full-horizon plan's; NaN, undefined, on a level terrain, where
+        both are constant). With ``return_plans``, a
         ``(table, plans)`` tuple.
 
     Examples
@@ -45,11 +47,13 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
     >>> round(float(table.corr_full.iloc[-1]), 6)
     1.0
     """
-    if isinstance(terrain, str):
-        terrain = Terrain.named(terrain)
-    walker = walker or Walker()
+    terrain, walker = as_terrain(terrain), as_walker(walker)
     horizons = range(2, len(terrain) + 1) if horizons is None else horizons
+    if isinstance(horizons, (str, bytes)) or not isinstance(horizons, Iterable):
+        raise TypeError(f"horizons must be an iterable of whole numbers of steps, e.g. range(2, 9), "
+                        f"got {horizons!r}.")
     horizons = [check_horizon(m) for m in horizons]
+    level = not np.any(terrain.height_changes(walker))
     full = plan(terrain, walker)
     plans: dict = {"full": full}
     rows = []
@@ -58,14 +62,20 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
         plans[m] = p
         rows.append({"horizon": m, "total_work": p.total_work, "work_change_percent": p.work_change_percent,
                      "work_per_step": p.total_work / len(p.steps),
-                     "corr_full": _corr(p.steps.stride_speed, full.steps.stride_speed)})
+                     "corr_full": np.nan if level else _corr(p.steps.stride_speed, full.steps.stride_speed)})
     table = pd.DataFrame(rows, columns=list(SWEEP_COLUMNS))
     return (table, plans) if return_plans else table
 
 
+#: Stride speeds that vary by less than this (sqrt(gL)) count as constant: their correlation is
+#: undefined. Solver tolerances leave ~1e-10 of round-off on a plan that should be constant.
+CONSTANT_SPEED_TOL = 1e-9
+
+
 def _corr(a, b) -> float:
+    """Pearson correlation; NaN (undefined) when either series is constant to within round-off."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    if np.ptp(a) == 0 or np.ptp(b) == 0:  # level terrain: constant speeds, correlation undefined
+    if np.ptp(a) <= CONSTANT_SPEED_TOL or np.ptp(b) <= CONSTANT_SPEED_TOL:
         return float("nan")
     return float(np.corrcoef(a, b)[0, 1])
 

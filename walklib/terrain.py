@@ -1,18 +1,24 @@
 """Terrains: the ground height under each footfall."""
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
 
-from .walker import Walker
+from . import validation
+from .walker import Walker, as_walker
 
 # Height increment of the experiment's terrain, in leg lengths (7.5 cm for L = 1 m; paper Methods).
 HEIGHT_UNIT = 0.075
 # Level steps padded before and after the uneven footfalls (paper Methods: "a padding of six steps").
 PAD = 6
+# Most footfalls a terrain may have. Planning time and memory grow linearly with the number of
+# footfalls (a 10,000-step min-work plan: about 1.5 s and 250 MB, benchmarks/README.md); the
+# limit refuses, before anything is allocated, the sizes that could only exhaust the machine.
+MAX_FOOTFALLS = 100_000
 
 # Height *changes* per uneven footfall, in units of HEIGHT_UNIT (data README, "Terrain profiles").
 _F = Fraction
@@ -52,7 +58,15 @@ class Terrain:
     pad: int
 
     def __post_init__(self):
-        h = np.asarray(self.heights, dtype=float)
+        if not isinstance(self.name, str):
+            raise TypeError(f"terrain name must be a string, got {self.name!r}.")
+        object.__setattr__(self, "pad", validation.whole(self.pad, "pad", minimum=0, what="level steps"))
+        h = _as_heights(self.heights, self.name)
+        if h.size > MAX_FOOTFALLS:
+            raise ValueError(_too_long(self.name, h.size))
+        if 2 * self.pad > h.size:
+            raise ValueError(f"terrain {self.name!r} has {h.size} footfalls, fewer than its two paddings of "
+                             f"pad={self.pad} level steps.")
         if h.size == 0:
             raise ValueError(f"terrain {self.name!r} has no footfalls: give at least one height.")
         if not np.all(np.isfinite(h)):
@@ -63,9 +77,9 @@ class Terrain:
         if np.any(np.abs(db) >= 1.0):
             k = int(np.flatnonzero(np.abs(db) >= 1.0)[0])
             raise ValueError(
-                f"terrain {self.name!r}: the height change of {db[k]:+.4g} L at step i={k - self.pad} is a "
+                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step i={k - self.pad} is a "
                 "leg length or more; no inverted pendulum can step that far. Heights are in leg lengths.")
-        object.__setattr__(self, "heights", tuple(float(x) for x in h))
+        object.__setattr__(self, "heights", tuple(h.tolist()))
 
     # --- constructors ------------------------------------------------------
     @classmethod
@@ -80,13 +94,14 @@ class Terrain:
         >>> [len(Terrain.named(n)) for n in ("level", "U", "UD", "D&UD", "P", "C1")]
         [13, 13, 14, 16, 21, 28]
         """
+        if not isinstance(name, str):
+            raise TypeError(f"a terrain name must be a string such as 'P', got {name!r} of type "
+                            f"{type(name).__name__}; for your own heights use Terrain.from_heights([...]).")
         key = ALIASES.get(name, name)
         if key not in PROFILES:
             known = ", ".join(list(PROFILES) + list(ALIASES))
             raise ValueError(f"unknown terrain {name!r}: choose one of {known}, or give heights.")
-        changes = PROFILES[key] or (0,)
-        heights = np.cumsum([float(c) for c in changes]) * HEIGHT_UNIT
-        return cls._padded(key, heights, pad)
+        return _named(key, validation.whole(pad, "pad", minimum=0, what="level steps"))
 
     @classmethod
     def from_heights(cls, heights, pad: int = PAD, name: str = "custom") -> "Terrain":
@@ -101,19 +116,16 @@ class Terrain:
         >>> t.heights
         (0.0, 0.0, 0.05, 0.1, 0.0, 0.0, 0.0)
         """
-        try:
-            h = np.asarray(heights, dtype=float).ravel()
-        except (TypeError, ValueError):
-            raise ValueError(f"terrain heights must be numbers (in leg lengths), got {heights!r}.") from None
-        return cls._padded(name, h, pad)
+        return cls._padded(name, _as_heights(heights, name), pad)
 
     @classmethod
     def _padded(cls, name, heights, pad):
-        if isinstance(pad, bool) or not isinstance(pad, (int, np.integer)) or pad < 0:
-            raise ValueError(f"pad must be a whole number of level steps >= 0, got {pad!r}.")
+        pad = validation.whole(pad, "pad", minimum=0, what="level steps")
         heights = np.asarray(heights, dtype=float)
         if heights.size == 0:
             raise ValueError(f"terrain {name!r} has no uneven footfalls: give at least one height.")
+        if heights.size + 2 * pad > MAX_FOOTFALLS:  # checked before the padding is allocated
+            raise ValueError(_too_long(name, heights.size + 2 * pad, pad))
         last = heights[-1] if np.isfinite(heights[-1]) else 0.0
         full = np.concatenate([np.zeros(pad), heights, np.full(pad, last)])
         return cls(name=name, heights=tuple(full), pad=int(pad))
@@ -133,16 +145,16 @@ class Terrain:
         The walker (default: the paper's) is needed because whether a terrain can
         be walked depends on its step length and ``alpha``.
         """
-        walker = walker or Walker()
+        walker = as_walker(walker)
         h = np.asarray(self.heights, dtype=float)
         db = np.diff(np.concatenate([[0.0], h]))
         too_big = np.abs(db) >= walker.step_length
         if np.any(too_big):
             k = int(np.flatnonzero(too_big)[0])
             raise ValueError(
-                f"terrain {self.name!r}: the height change of {db[k]:+.4g} L at step i={k - self.pad} is "
+                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step i={k - self.pad} is "
                 f"larger than the step length {walker.step_length:.4g} L; no pendulum can step that far "
-                "up or down. Use smaller height changes.")
+                f"up or down. Use height changes smaller than {validation.below(walker.step_length)} L.")
         return db
 
     def deltas(self, walker: Walker | None = None) -> np.ndarray:
@@ -157,22 +169,53 @@ class Terrain:
         >>> round(float(d[6]), 4), float(d[5])
         (0.0942, 0.0)
         """
-        walker = walker or Walker()
-        delta = np.arcsin(self.height_changes(walker) / walker.step_length)
+        walker = as_walker(walker)
+        db = self.height_changes(walker)
+        delta = np.arcsin(db / walker.step_length)
         bad = np.abs(delta) >= walker.alpha
         if np.any(bad):
             k = int(np.flatnonzero(bad)[0])
             limit = walker.step_length * math.sin(walker.alpha)
             raise ValueError(
-                f"terrain {self.name!r}: the height change at step i={k - self.pad} needs a landing angle "
-                f"of {delta[k]:+.3f} rad, beyond the walker's alpha={walker.alpha:.3f} rad; the inverted "
-                f"pendulum cannot take it. Keep each height change below {limit:.3f} L.")
+                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step i={k - self.pad} needs "
+                f"a landing angle of {delta[k]:+.6f} rad, at or beyond the walker's alpha = "
+                f"{walker.alpha:.6f} rad; the inverted pendulum cannot take it. Keep each height change "
+                f"within +-{validation.below(limit)} L (step length x sin(alpha)).")
         return delta
 
     def horizontal_step_lengths(self, walker: Walker | None = None) -> np.ndarray:
         """Horizontal distance covered by each step (L): ``S cos(delta)``."""
-        walker = walker or Walker()
+        walker = as_walker(walker)
         return walker.step_length * np.cos(self.deltas(walker))
 
     def __repr__(self) -> str:
         return f"Terrain({self.name!r}, steps={len(self)}, pad={self.pad})"
+
+
+@functools.lru_cache(maxsize=64)
+def _named(key: str, pad: int) -> Terrain:
+    """The paper's terrain ``key`` (terrains are immutable, so each is made once)."""
+    changes = PROFILES[key] or (0,)
+    heights = np.cumsum([float(c) for c in changes]) * HEIGHT_UNIT
+    return Terrain._padded(key, heights, pad)
+
+
+def _as_heights(heights, name) -> np.ndarray:
+    """Heights as a 1-D float array; a clear error for anything else."""
+    if heights is None or isinstance(heights, (str, bytes, dict)):
+        raise TypeError(f"terrain heights must be a sequence of numbers (leg lengths), one per footfall, "
+                        f"got {heights!r}; e.g. Terrain.from_heights([0.05, 0.1, 0.0]).")
+    try:
+        h = np.asarray(heights, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"terrain heights must be numbers (in leg lengths), got {heights!r}.") from None
+    if h.ndim != 1:
+        raise ValueError(f"terrain {name!r}: heights must be a flat (1-D) sequence, one number per footfall, "
+                         f"got an array of shape {h.shape}. Pass one terrain at a time, e.g. heights[0].")
+    return h
+
+
+def _too_long(name, n, pad=None) -> str:
+    what = f" (pad={pad} level steps before and after)" if pad is not None else ""
+    return (f"terrain {name!r} would have {n} footfalls{what}; walklib plans at most {MAX_FOOTFALLS} "
+            "footfalls (time and memory grow with their number). Use a smaller pad (--pad) or a shorter terrain.")

@@ -2,15 +2,15 @@
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 
-from . import stepmap
+from . import stepmap, validation
 from .units import GRAVITY
 
 # Paper, Methods ("Nominal model parameters"): half inter-leg angle and mid-stance speed.
 ALPHA = 0.41
 MIDSTANCE_SPEED = 0.44
+_UNITS = {"alpha": "rad", "midstance_speed": "sqrt(gL)"}
 
 
 @dataclass(frozen=True)
@@ -22,7 +22,11 @@ class Walker:
     alpha : float
         Half the inter-leg angle at the step-to-step transition (rad). Paper: 0.41.
     midstance_speed : float
-        Nominal forward speed at mid-stance (sqrt(gL)). Paper: 0.44.
+        Nominal forward speed at mid-stance (sqrt(gL)). Paper: 0.44. It must be below the
+        centripetal limit at which the walker would leave the ground
+        (:meth:`max_midstance_speed`: 0.865 for alpha = 0.41).
+
+    Both are Python or NumPy numbers (stored as float); other types are a TypeError.
 
     The nominal gait is derived from these two numbers: push-off impulse and
     work, step time, pre- and post-collision speed, step length and stride speed.
@@ -45,11 +49,53 @@ class Walker:
 
     def __post_init__(self):
         for name in ("alpha", "midstance_speed"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
+            value = validation.real(getattr(self, name), f"Walker {name}", _UNITS[name])
+            if not math.isfinite(value) or value <= 0:
                 raise ValueError(f"Walker {name} must be a positive finite number, got {value!r}.")
+            object.__setattr__(self, name, value)  # NumPy scalars become Python floats
         if self.alpha >= math.pi / 4:
             raise ValueError(f"Walker alpha must be below pi/4 (legs at most 90 degrees apart), got {self.alpha!r}.")
+        if not self.keeps_ground_contact(self.midstance_speed, self.alpha):
+            limit = self.max_midstance_speed(self.alpha)
+            raise ValueError(
+                f"Walker midstance_speed {self.midstance_speed!r} sqrt(gL) is too fast to walk with "
+                f"alpha={self.alpha!r}: by the end of the stance the centripetal acceleration v**2/L would "
+                f"exceed the pull of gravity along the leg, g cos(alpha), so the walker leaves the ground "
+                f"(centripetal limit). Use a mid-stance speed below {validation.below(limit)} sqrt(gL).")
+
+    @staticmethod
+    def keeps_ground_contact(midstance_speed: float, alpha: float) -> bool:
+        """Whether the nominal stance keeps the foot on the ground (centripetal limit).
+
+        Along the stance the leg pushes on the ground only while the centripetal
+        acceleration ``v**2 / L`` stays below gravity's component along the leg,
+        ``g cos(theta)``. Falling from mid-stance the speed grows and ``cos(theta)``
+        shrinks, so the tightest point is the transition at ``theta = alpha``:
+        ``pre_transition_speed**2 < cos(alpha)`` (dimensionless).
+
+        Examples
+        --------
+        >>> Walker.keeps_ground_contact(0.44, 0.41), Walker.keeps_ground_contact(0.9, 0.41)
+        (True, False)
+        """
+        if not midstance_speed < 1.0:  # v**2 > g L already at mid-stance (and no overflow below)
+            return False
+        return bool(stepmap.pre_transition_speed(midstance_speed, 0.0, alpha) ** 2 < math.cos(alpha))
+
+    @staticmethod
+    def max_midstance_speed(alpha: float) -> float:
+        """Highest mid-stance speed (sqrt(gL)) at which a walker with this ``alpha`` keeps contact.
+
+        Examples
+        --------
+        >>> round(Walker.max_midstance_speed(0.41), 4)   # sqrt(cos(0.41) - 0.41**2)
+        0.8655
+        """
+        lo, hi = 0.0, 1.0
+        for _ in range(60):  # bisection on keeps_ground_contact: follows the model's own stance speeds
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if Walker.keeps_ground_contact(mid, alpha) else (lo, mid)
+        return lo
 
     @classmethod
     def from_si(cls, speed: float, leg_length: float = 1.0, step_length: float | None = None,
@@ -68,20 +114,32 @@ class Walker:
         >>> round(w.step_time, 4), round(w.pushoff_work, 5)
         (1.6652, 0.0342)
         """
-        for name, value in (("speed", speed), ("leg_length", leg_length), ("gravity", gravity)):
-            if not math.isfinite(value) or value <= 0:
-                raise ValueError(f"{name} must be positive (SI units), got {value!r}.")
+        speed = validation.positive(speed, "speed", "m/s")
+        leg_length = validation.positive(leg_length, "leg_length", "m")
+        gravity = validation.positive(gravity, "gravity", "m/s^2")
         if step_length is None:
             alpha = ALPHA
         else:
-            if not math.isfinite(step_length) or not 0 < step_length < 2 * leg_length * math.sin(math.pi / 4):
+            step_length = validation.real(step_length, "step_length", "m")
+            longest = 2 * leg_length * math.sin(math.pi / 4)
+            if not math.isfinite(step_length) or not 0 < step_length < longest:
                 raise ValueError(
-                    f"step_length must be between 0 and {2 * leg_length * math.sin(math.pi / 4):.3f} m "
+                    f"step_length must be between 0 and {validation.below(longest, 3)} m "
                     f"for a {leg_length} m leg, got {step_length!r}.")
             alpha = math.asin(step_length / (2 * leg_length))
         stride_speed = speed / math.sqrt(gravity * leg_length)
         step_time = 2 * math.sin(alpha) / stride_speed
-        return cls(alpha=alpha, midstance_speed=alpha / math.sinh(step_time / 2))
+        if step_time > 1400:  # sinh would overflow; no one walks a step in 1400 sqrt(L/g)
+            raise ValueError(f"{speed} m/s is too slow to walk with a {leg_length} m leg: a step would take "
+                             f"{step_time:.4g} sqrt(L/g). Use a speed of at least 0.001 m/s.")
+        midstance_speed = alpha / math.sinh(step_time / 2)
+        if not cls.keeps_ground_contact(midstance_speed, alpha):
+            raise ValueError(
+                f"{speed} m/s is too fast to walk with a {leg_length} m leg and alpha={alpha:.4g}: it needs a "
+                f"mid-stance speed of {midstance_speed:.4g} sqrt(gL), above the centripetal limit "
+                f"{validation.below(cls.max_midstance_speed(alpha))} at which the walker leaves the ground. "
+                "Use a lower speed (or a longer step).")
+        return cls(alpha=alpha, midstance_speed=midstance_speed)
 
     # --- the nominal gait -------------------------------------------------
     @property
@@ -131,3 +189,24 @@ class Walker:
         return {name: getattr(self, name) for name in (
             "midstance_speed", "post_transition_speed", "pre_transition_speed", "pushoff_impulse",
             "pushoff_work", "step_length", "step_time", "stride_speed")}
+
+
+def as_walker(walker) -> Walker:
+    """``walker`` itself, or the paper's walker for ``None``; TypeError for anything else.
+
+    Examples
+    --------
+    >>> as_walker(None) == Walker()
+    True
+    >>> as_walker("x")
+    Traceback (most recent call last):
+    ...
+    TypeError: walker must be a walklib.Walker (or None for the paper's walker), got 'x' of type str: make one with Walker(alpha=0.41, midstance_speed=0.44) or Walker.from_si(speed_m_per_s).
+    """
+    if walker is None:
+        return Walker()
+    if not isinstance(walker, Walker):
+        raise TypeError(f"walker must be a walklib.Walker (or None for the paper's walker), got {walker!r} of "
+                        f"type {type(walker).__name__}: make one with Walker(alpha={ALPHA}, "
+                        f"midstance_speed={MIDSTANCE_SPEED}) or Walker.from_si(speed_m_per_s).")
+    return walker

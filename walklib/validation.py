@@ -1,0 +1,132 @@
+"""Checks of user-supplied values, shared by the whole library: one clear message per mistake.
+
+Numbers may be Python or NumPy scalars (``int``, ``float``, ``numpy.integer``,
+``numpy.floating``); they are returned as Python ``int`` / ``float``, so that a
+NumPy scalar behaves exactly like the Python number it stands for. Anything else
+(strings, ``None``, ``Fraction``, ``Decimal``, booleans, arrays) is a
+``TypeError`` that says what to pass. A number of the right type but a bad value
+is a ``ValueError``.
+
+Examples
+--------
+>>> import numpy as np
+>>> real(np.float32(0.5), "speed", "m/s"), whole(np.int64(8), "horizon", minimum=1)
+(0.5, 8)
+>>> whole(2.5, "horizon", minimum=1)
+Traceback (most recent call last):
+...
+ValueError: horizon must be a whole number >= 1, got 2.5.
+"""
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+_REAL_TYPES = (int, float, np.integer, np.floating)
+
+
+def real(value, name: str, unit: str = "") -> float:
+    """``value`` as a Python float; TypeError unless it is an int or float (Python or NumPy).
+
+    Parameters
+    ----------
+    value
+        The number to check.
+    name : str
+        What it is, for the message (``"Walker alpha"``).
+    unit : str
+        Its unit, for the message (``"rad"``); empty for none.
+
+    Examples
+    --------
+    >>> real("1.5", "speed", "m/s")
+    Traceback (most recent call last):
+    ...
+    TypeError: speed must be a number (m/s), got '1.5' of type str: pass a float such as 1.5.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, _REAL_TYPES):
+        unit_text = f" ({unit})" if unit else ""
+        hint = "a float such as 1.5"
+        if isinstance(value, str):
+            try:
+                hint = f"a float such as {float(value)!r}"
+            except ValueError:
+                pass
+        elif isinstance(value, numbers.Real):  # Fraction, Decimal, ...: exact types walklib does not use
+            hint = f"float(value) = {float(value)!r}"
+        raise TypeError(f"{name} must be a number{unit_text}, got {value!r} of type "
+                        f"{type(value).__name__}: pass {hint}.")
+    return float(value)
+
+
+def positive(value, name: str, unit: str = "") -> float:
+    """``value`` as a float that is finite and > 0.
+
+    Examples
+    --------
+    >>> positive(0.0, "leg_length", "m")
+    Traceback (most recent call last):
+    ...
+    ValueError: leg_length must be a positive finite number (m), got 0.0.
+    """
+    x = real(value, name, unit)
+    if not math.isfinite(x) or x <= 0:
+        unit_text = f" ({unit})" if unit else ""
+        raise ValueError(f"{name} must be a positive finite number{unit_text}, got {x!r}.")
+    return x
+
+
+def whole(value, name: str, minimum: int = 0, maximum: int | None = None, what: str = "") -> int:
+    """``value`` as a Python int >= ``minimum`` (and <= ``maximum``).
+
+    Integer-valued floats (``8.0``, ``numpy.float32(8)``) are accepted, as are NumPy
+    integers; other types are a TypeError, other values a ValueError.
+
+    Parameters
+    ----------
+    value
+        The count to check.
+    name : str
+        What it is, for the message.
+    minimum, maximum : int
+        Allowed range (maximum optional).
+    what : str
+        Unit of the count, e.g. ``"steps"`` (in the message: "a whole number of steps").
+
+    Examples
+    --------
+    >>> whole(0, "horizon", minimum=1, what="steps")
+    Traceback (most recent call last):
+    ...
+    ValueError: horizon must be a whole number of steps >= 1, got 0.
+    """
+    kind = f"a whole number of {what}" if what else "a whole number"
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, _REAL_TYPES):
+        raise TypeError(f"{name} must be {kind} >= {minimum}, got {value!r} of type "
+                        f"{type(value).__name__}: pass an int such as {max(minimum, 1)}.")
+    if isinstance(value, (float, np.floating)):
+        if not (math.isfinite(value) and float(value).is_integer()):
+            raise ValueError(f"{name} must be {kind} >= {minimum}, got {value!r}.")
+    n = int(value)
+    if n < minimum:
+        raise ValueError(f"{name} must be {kind} >= {minimum}, got {value!r}.")
+    if maximum is not None and n > maximum:
+        raise ValueError(f"{name} must be {kind} <= {maximum}, got {value!r}.")
+    return n
+
+
+def below(limit: float, digits: int = 4) -> str:
+    """``limit`` printed with ``digits`` decimals, rounded *towards zero*.
+
+    A message "keep it below X" must never print an X that the offending value
+    is below of: 0.31778 prints as 0.3177, not 0.3178.
+
+    Examples
+    --------
+    >>> below(0.317787), below(0.7972), below(-0.25)
+    ('0.3177', '0.7972', '-0.2500')
+    """
+    scale = 10 ** digits
+    return f"{math.trunc(limit * scale) / scale:.{digits}f}"
