@@ -32,3 +32,36 @@ def test_every_point_inside_the_bounds_evaluates_finite(window):
         params = np.concatenate([delta, [rng.uniform(0.05, 1.0), 0.44, rng.uniform(0, 50), W.alpha, W.step_time]])
         for value in f(point, params):
             assert np.all(np.isfinite(np.asarray(value.full() if hasattr(value, "full") else value)))
+
+
+@pytest.mark.parametrize("n", [7, 32, 45])  # one short chunk; two whole chunks; two and a remainder
+@pytest.mark.parametrize("window", ["work", "timing", "free end"])
+def test_mapped_formulation_solves_the_same_problem(monkeypatch, n, window):
+    """Long windows use IPOPT on chunks of steps mapped over the window; on windows short enough for
+    both, it finds the optimum the SQP on one expression graph finds."""
+    window = {"work": nlp.Window(n), "timing": nlp.Window(n, objective="timing", total_time=False),
+              "free end": nlp.Window(n, end_speed=False)}[window]
+    delta = np.random.default_rng(n).uniform(-0.1, 0.1, n)
+    args = (window, delta, W, W.midstance_speed, W.midstance_speed, n * W.step_time)
+    short = nlp.solve(*args)
+    monkeypatch.setattr(nlp, "SQP_MAX_STEPS", 4)
+    assert nlp.methods(n) == ("ipopt",)
+    mapped = nlp.solve(*args)
+    assert nlp.build(window, "ipopt").name().endswith("_mapped")
+    np.testing.assert_allclose(mapped.x, short.x, atol=2e-6)
+
+
+@pytest.mark.parametrize("strategy", ["min-work", "reactive", "tight"])
+def test_long_terrains_meet_their_constraints(strategy):
+    """600 footfalls: past SQP_MAX_STEPS, so IPOPT on the mapped formulation, re-checked by plan()."""
+    from walklib import Terrain, plan
+    heights = np.cumsum(np.random.default_rng(6).choice([-1, 0, 1], 588)) * 0.025
+    p = plan(Terrain.from_heights(np.clip(heights, -0.3, 0.3)), strategy=strategy)
+    assert len(p.steps) > nlp.SQP_MAX_STEPS
+    assert p.steps.midstance_speed.iloc[-1] == pytest.approx(W.midstance_speed, abs=1e-6)
+    if strategy != "tight":
+        assert p.total_time == pytest.approx(p.nominal_time, abs=1e-6)
+    # Energy over a walk that starts and ends at the same speed: push-off plus collision work is the
+    # potential energy gained, 2 alpha delta per step in the linearized pendulum.
+    net = p.steps.pushoff_work.sum() + p.steps.collision_work.sum()
+    assert net == pytest.approx(2 * W.alpha * p.steps.delta.sum(), abs=1e-8)

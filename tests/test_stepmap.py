@@ -65,3 +65,29 @@ def test_energy_balance(v, P, d):
         s.pushoff_work + s.collision_work, abs=1e-12)
     assert s.collision_work <= 1e-15
     assert s.step_time > 0
+
+
+def test_walk_is_the_map_applied_step_after_step():
+    """walk() re-simulates a whole plan; it must agree with stepmap.step applied one step at a time
+    (each step starting from the speed the previous one ended with)."""
+    rng = np.random.default_rng(3)
+    deltas = rng.uniform(-0.1, 0.1, 40)
+    impulses = rng.uniform(0.24, 0.28, 40)
+    walked = stepmap.walk(W.midstance_speed, impulses, deltas, W.alpha)
+    v = W.midstance_speed
+    for k in range(40):
+        s = stepmap.step(v, impulses[k], deltas[k], W.alpha)  # NumPy scalars: the array code path
+        for got, expected in zip(walked, s):
+            assert got[k] == pytest.approx(float(expected), rel=1e-14, abs=1e-15)
+        v = s.next_midstance_speed
+
+
+def test_walk_marks_where_the_walker_falls_back():
+    deltas = np.array([0.0, 0.3, 0.0, 0.0])  # a big up-step with nominal push-offs: falls back
+    walked = stepmap.walk(W.midstance_speed, np.full(4, W.pushoff_impulse), deltas, W.alpha)
+    assert np.isfinite(walked.next_midstance_speed[0]) and np.isnan(walked.next_midstance_speed[1:]).all()
+    assert np.isnan(walked.step_time[1:]).all()
+    # The step it falls on still has its transition: it fails to rise past the landing angle.
+    assert walked.post_transition_speed[1] < W.alpha + deltas[1]
+    with pytest.raises(ValueError, match="one push-off impulse per landing angle"):
+        stepmap.walk(W.midstance_speed, np.ones(3), deltas, W.alpha)

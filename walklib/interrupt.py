@@ -1,8 +1,8 @@
 """Ctrl-C during a CasADi solve: turn CasADi's report of it back into ``KeyboardInterrupt``.
 
-While a solver runs, CasADi checks for Ctrl-C (SIGINT) between iterations, stops, and
-raises a ``RuntimeError`` whose message names ``KeyboardInterrupt``. walklib re-raises it
-as ``KeyboardInterrupt``, so that Ctrl-C stops a long plan or sweep within one solver
+While a solver runs, CasADi checks for Ctrl-C (SIGINT) between iterations and stops: SQP
+raises a ``RuntimeError`` whose message names ``KeyboardInterrupt``, IPOPT returns a failure
+status. walklib turns both back into ``KeyboardInterrupt``, so that Ctrl-C stops a long plan or sweep within one solver
 iteration in Python as anywhere else, and the ``walklib`` command exits with
 :data:`EXIT_INTERRUPTED` after printing ``walklib: interrupted``.
 
@@ -18,6 +18,8 @@ stopped by Ctrl-C
 from __future__ import annotations
 
 import contextlib
+import signal
+import threading
 
 #: Exit status of the ``walklib`` command after Ctrl-C (128 + SIGINT, the shell convention).
 EXIT_INTERRUPTED = 130
@@ -36,10 +38,28 @@ def is_interrupt(error: BaseException) -> bool:
 
 @contextlib.contextmanager
 def casadi_interrupts():
-    """Context for CasADi calls: a Ctrl-C that CasADi caught comes out as ``KeyboardInterrupt``."""
+    """Context for CasADi calls: a Ctrl-C that CasADi caught comes out as ``KeyboardInterrupt``.
+
+    SQP reports the interrupt as a ``RuntimeError``; IPOPT swallows it and returns a failure
+    status. So in the main thread, while Python's default SIGINT handler is in place, the
+    handler is wrapped for the duration of the call to remember that it ran.
+    """
+    seen = []
+    previous = None
+    if threading.current_thread() is threading.main_thread() and \
+            signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        def remember(signum, frame):
+            seen.append(signum)
+            signal.default_int_handler(signum, frame)  # raises KeyboardInterrupt, as always
+        previous = signal.signal(signal.SIGINT, remember)
     try:
         yield
     except RuntimeError as error:
-        if is_interrupt(error):
+        if seen or is_interrupt(error):
             raise KeyboardInterrupt from None
         raise
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
+    if seen:  # CasADi caught the KeyboardInterrupt and returned normally (IPOPT)
+        raise KeyboardInterrupt

@@ -47,6 +47,8 @@ FEASIBILITY_TOL = 1e-7
 #: but with a larger constant (2 ms at 28 steps); longer windows go to IPOPT on a mapped
 #: formulation whose build time is linear too. Crossover measured in benchmarks/bench_scaling.py.
 SQP_MAX_STEPS = 128
+#: Steps per chunk of the mapped formulation (fewer, larger calls: less overhead per step).
+CHUNK_STEPS = 16
 
 # Quiet solvers: no banners, no per-iteration lines, and no CasADi WARNING lines on stderr for
 # evaluations that hit a NaN or Inf on the way (the status says whether the solve succeeded).
@@ -59,6 +61,9 @@ _SQP_OPTIONS = {
     "max_iter": 100, "tol_pr": 1e-10, "tol_du": 1e-9,
 }
 _IPOPT_OPTIONS = {**_QUIET, "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 500}}
+# Long windows: the adaptive barrier update takes about half the iterations of the monotone one
+# on long terrains (7 instead of 16 on 10,000 steps), measured in benchmarks/bench_scaling.py.
+_IPOPT_MAPPED_OPTIONS = {**_QUIET, "ipopt": {**_IPOPT_OPTIONS["ipopt"], "mu_strategy": "adaptive"}}
 
 
 @dataclass(frozen=True)
@@ -137,7 +142,7 @@ def build(window: Window, method: str = "sqpmethod", mapped: bool | None = None)
     if method not in SOLVES:
         raise ValueError(f"unknown method {method!r}: use 'sqpmethod' or 'ipopt'.")
     if mapped is None:
-        mapped = method == "ipopt" and window.n > SQP_MAX_STEPS
+        mapped = _is_mapped(window, method)
     return CACHE.get((window, method, bool(mapped)), window.n,
                      lambda: _build_solver(window, method, bool(mapped)))
 
@@ -161,34 +166,86 @@ def _step_residuals(v_start, impulse, vplus, v, delta, alpha):
 
 
 def _problem(window: Window, mapped: bool) -> dict:
-    n = window.n
-    sym = ca.MX.sym if mapped else ca.SX.sym
-    P, vplus, v, delta = sym("P", n), sym("vplus", n), sym("v", n), sym("delta", n)
-    v0, v_end, budget, alpha, T = (sym(s) for s in ("v0", "v_end", "budget", "alpha", "T"))
-    v_start = ca.vertcat(v0, v[:n - 1]) if n > 1 else v0  # v[:0] would be 1x0, not empty
+    """The NLP of a window: x = (P, vplus, v), p = (delta, v0, v_end, budget, alpha, T).
+
+    SX (short windows): one expression graph over the whole window, the variables in blocks
+    (all P, then all vplus, then all v). Mapped (long windows): :func:`_mapped_problem`, the
+    variables step by step; :func:`solve` converts between the two orders.
+    """
     if mapped:
-        scalars = [ca.SX.sym(s) for s in ("v_start", "P", "vplus", "v", "delta", "alpha")]
-        one_step = ca.Function("step", scalars, list(_step_residuals(*scalars))).map(n)
-        outputs = one_step(v_start.T, P.T, vplus.T, v.T, delta.T, alpha)
-        g_post, g_mid, tau = (out.T for out in outputs)
-    else:
-        g_post, g_mid, tau = _step_residuals(v_start, P, vplus, v, delta, alpha)
+        return _mapped_problem(window)
+    n = window.n
+    P, vplus, v, delta = (ca.SX.sym(s, n) for s in ("P", "vplus", "v", "delta"))
+    v0, v_end, budget, alpha, T = (ca.SX.sym(s) for s in ("v0", "v_end", "budget", "alpha", "T"))
+    v_start = ca.vertcat(v0, v[:n - 1]) if n > 1 else v0  # v[:0] would be 1x0, not empty
+    g_post, g_mid, tau = _step_residuals(v_start, P, vplus, v, delta, alpha)
     g = [ca.vec(ca.horzcat(g_post, g_mid).T)]  # step by step: g_post_0, g_mid_0, g_post_1, ...
     if window.end_speed:
         g.append(v[n - 1] - v_end)
     if window.total_time:
         g.append(ca.sum1(tau) - budget)
-    if window.objective == "work":
-        f = ca.sum1(stepmap.pushoff_work(P))
-    else:
-        f = ca.sumsqr(tau - T)
+    f = ca.sum1(stepmap.pushoff_work(P)) if window.objective == "work" else ca.sumsqr(tau - T)
     return {"x": ca.vertcat(P, vplus, v), "p": ca.vertcat(delta, v0, v_end, budget, alpha, T),
             "f": f, "g": ca.vertcat(*g)}
 
 
+def _chunk(steps: int, objective: str) -> ca.Function:
+    """``steps`` consecutive steps as one SX function: the unit that the mapped formulation maps.
+
+    Inputs: the mid-stance speed before the chunk, the chunk's variables step by step
+    (P, vplus, v of each step), its landing angles, alpha and T. Outputs: the shooting
+    constraints step by step, the chunk's summed step time, and its cost (total push-off
+    work, or summed squared step-time errors).
+    """
+    v_prev, alpha, T = ca.SX.sym("v_prev"), ca.SX.sym("alpha"), ca.SX.sym("T")
+    x, delta = ca.SX.sym("x", 3 * steps), ca.SX.sym("delta", steps)
+    P, vplus, v = x[0::3], x[1::3], x[2::3]
+    v_start = ca.vertcat(v_prev, v[:steps - 1]) if steps > 1 else v_prev
+    g_post, g_mid, tau = _step_residuals(v_start, P, vplus, v, delta, alpha)
+    cost = ca.sum1(stepmap.pushoff_work(P)) if objective == "work" else ca.sumsqr(tau - T)
+    return ca.Function(f"chunk{steps}", [v_prev, x, delta, alpha, T],
+                       [ca.vec(ca.horzcat(g_post, g_mid).T), ca.sum1(tau), cost])
+
+
+def _mapped_problem(window: Window) -> dict:
+    """The window as chunks of :data:`CHUNK_STEPS` steps, one SX function mapped over them (MX).
+
+    Build time grows linearly with the number of steps (CasADi differentiates one chunk, not
+    the whole window), and the variables go step by step (P_0, vplus_0, v_0, P_1, ...), which
+    keeps IPOPT's sparse factorizations narrow.
+    """
+    n = window.n
+    q, r = divmod(n, CHUNK_STEPS)
+    x, delta = ca.MX.sym("x", 3 * n), ca.MX.sym("delta", n)
+    v0, v_end, budget, alpha, T = (ca.MX.sym(s) for s in ("v0", "v_end", "budget", "alpha", "T"))
+    g, tau, cost, v_prev = [], [], [], v0
+    if q:
+        X = ca.reshape(x[:3 * CHUNK_STEPS * q], 3 * CHUNK_STEPS, q)   # one column per chunk
+        D = ca.reshape(delta[:CHUNK_STEPS * q], CHUNK_STEPS, q)
+        v_last = X[3 * CHUNK_STEPS - 1, :]                             # each chunk's last speed
+        starts = ca.horzcat(v0, v_last[:, :q - 1]) if q > 1 else v0
+        G, tau_q, cost_q = _chunk(CHUNK_STEPS, window.objective).map(q)(starts, X, D, alpha, T)
+        g, tau, cost, v_prev = [ca.vec(G)], [ca.sum2(tau_q)], [ca.sum2(cost_q)], v_last[q - 1]
+    if r:
+        G, tau_r, cost_r = _chunk(r, window.objective)(v_prev, x[3 * CHUNK_STEPS * q:],
+                                                        delta[CHUNK_STEPS * q:], alpha, T)
+        g, tau, cost = g + [G], tau + [tau_r], cost + [cost_r]
+    if window.end_speed:
+        g.append(x[3 * n - 1] - v_end)
+    if window.total_time:
+        g.append(sum(tau[1:], tau[0]) - budget)
+    return {"x": x, "p": ca.vertcat(delta, v0, v_end, budget, alpha, T), "f": sum(cost[1:], cost[0]),
+            "g": ca.vertcat(*g)}
+
+
+def _is_mapped(window: Window, method: str) -> bool:
+    return method == "ipopt" and window.n > SQP_MAX_STEPS
+
+
 def _build_solver(window: Window, method: str, mapped: bool):
     with CASADI_LOCK:
-        options = _SQP_OPTIONS if method == "sqpmethod" else _IPOPT_OPTIONS
+        options = (_SQP_OPTIONS if method == "sqpmethod" else
+                   _IPOPT_MAPPED_OPTIONS if mapped else _IPOPT_OPTIONS)
         name = f"window{window.n}_{window.objective}_{method}" + ("_mapped" if mapped else "")
         return ca.nlpsol(name, method, _problem(window, mapped), options)
 
@@ -197,6 +254,15 @@ def initial_guess(n: int, walker) -> np.ndarray:
     """Nominal gait on every step: the default starting point."""
     return np.concatenate([np.full(n, walker.pushoff_impulse), np.full(n, walker.post_transition_speed),
                            np.full(n, walker.midstance_speed)])
+
+
+def _same(x, n):
+    return x
+
+
+def _step_by_step(x, n):
+    """Blocks (all P, all vplus, all v) to step-by-step order (P_0, vplus_0, v_0, P_1, ...)."""
+    return x.reshape(3, n).T.ravel()
 
 
 def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: float,
@@ -226,13 +292,16 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
     p = np.concatenate([delta, [v0, v_end, time_budget, walker.alpha, walker.step_time]])
     status = ""
     for method in methods(n):
+        order = _step_by_step if _is_mapped(window, method) else _same
         with CASADI_LOCK, casadi_interrupts():
             solver = build(window, method)
-            result = solver(x0=x0, p=p, lbx=lbx, ubx=np.inf, lbg=0, ubg=0)
+            result = solver(x0=order(x0, n), p=p, lbx=order(lbx, n), ubx=np.inf, lbg=0, ubg=0)
             stats = solver.stats()
             x = np.array(result["x"], dtype=float).ravel()
             del result, solver  # CasADi objects die while the lock is held
             SOLVES[method] += 1
+        if order is _step_by_step:
+            x = x.reshape(n, 3).T.ravel()  # back to blocks: all P, all vplus, all v
         status = str(stats.get("return_status", "unknown"))
         if stats.get("success", False):
             return Solution(impulses=x[:n].copy(), x=x, status=status)

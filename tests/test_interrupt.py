@@ -1,0 +1,75 @@
+"""Ctrl-C (SIGINT) stops a long run: one line ``walklib: interrupted``, exit status 130; in Python a
+KeyboardInterrupt. (Before, CasADi's report of the interrupt came out as an internal error.)"""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from walklib.interrupt import EXIT_INTERRUPTED, casadi_interrupts, is_interrupt
+
+# Both runs take far longer than the test waits: a full-horizon tight plan over 10,028 footfalls
+# (one long IPOPT solve, about 40 iterations), and a horizon sweep over 428 footfalls (thousands
+# of short SQP solves).
+LONG_RUNS = {
+    "plan": ["plan", "--terrain", "C1", "--pad", "5000", "--strategy", "tight", "--json"],
+    "sweep": ["sweep", "--terrain", "C1", "--pad", "200", "--csv"],
+}
+# Signal once the run has used this much CPU time: importing walklib takes about 0.8 s, so the
+# signal arrives while it plans, however loaded the machine is.
+STARTUP_CPU_S = 1.6
+# Issue 8 asks for "about a second"; the test allows for a loaded machine (other processes).
+MAX_REACTION_S = 3.0
+
+
+def _cpu_seconds(pid: int) -> float:
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime + stime
+
+
+def _interrupt(argv, env=None):
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 60
+    while proc.poll() is None and _cpu_seconds(proc.pid) < STARTUP_CPU_S and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
+    proc.send_signal(signal.SIGINT)
+    sent = time.monotonic()
+    try:
+        out, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    return proc.returncode, out, err, time.monotonic() - sent
+
+
+@pytest.mark.parametrize("run", sorted(LONG_RUNS))
+def test_ctrl_c_stops_the_command(run):
+    status, out, err, reaction = _interrupt([sys.executable, "-m", "walklib", *LONG_RUNS[run]])
+    assert (status, out, err) == (EXIT_INTERRUPTED, "", "walklib: interrupted\n")
+    assert EXIT_INTERRUPTED == 128 + signal.SIGINT
+    assert reaction < MAX_REACTION_S, f"took {reaction:.2f} s to stop"
+
+
+def test_ctrl_c_in_python_is_a_keyboard_interrupt():
+    code = ("import numpy as np, walklib\n"
+            "t = walklib.Terrain.from_heights(np.resize([0.05, 0.1, 0.0, -0.05], 10000))\n"
+            "try:\n    walklib.plan(t, strategy='tight')\nexcept KeyboardInterrupt:\n    print('KeyboardInterrupt')\n")
+    status, out, err, reaction = _interrupt([sys.executable, "-c", code], env=dict(os.environ))
+    assert (status, out) == (0, "KeyboardInterrupt\n")
+    # In Python (not the command line) CasADi's own note of the interrupt may reach stderr.
+    assert all(line.startswith("CasADi - ") and "KeyboardInterrupt" in line for line in err.splitlines())
+    assert reaction < MAX_REACTION_S
+
+
+def test_casadi_interrupt_is_translated_and_other_errors_pass():
+    with pytest.raises(KeyboardInterrupt):
+        with casadi_interrupts():
+            raise RuntimeError("Error in Function::call for 'window' [Sqpmethod]\nKeyboardInterrupt")
+    with pytest.raises(RuntimeError, match="something else"):
+        with casadi_interrupts():
+            raise RuntimeError("something else")
+    assert not is_interrupt(KeyError("KeyboardInterrupt"))
