@@ -38,3 +38,19 @@ def test_slsqp_baseline_reports_a_falling_start_as_failure(bench_plan):
     result = bench_plan.slsqp_min_work("P")
     assert not result.success
     assert not np.isfinite(result.violation)
+
+
+def test_scaling_benchmark_child_plans_what_walklib_plans():
+    """benchmarks/bench_scaling.py measures plan() in a fresh process; the plan it times is the one
+    walklib returns here (no timing assertions)."""
+    spec = importlib.util.spec_from_file_location(
+        "bench_scaling", Path(__file__).resolve().parents[1] / "benchmarks" / "bench_scaling.py")
+    bench_scaling = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench_scaling)
+    result = bench_scaling.measure_plan(40)
+    from walklib.terrain import HEIGHT_UNIT, PROFILES
+    changes = np.array([float(c) for c in PROFILES["C1"]]) * HEIGHT_UNIT
+    terrain = walklib.Terrain.from_heights(np.cumsum(np.resize(changes, 28)), pad=6)
+    assert result["n"] == 40 and result["first_s"] > 0 and result["peak_mb"] > 0
+    assert result["work_change_percent"] == pytest.approx(walklib.plan(terrain).work_change_percent, abs=1e-12)
+    assert bench_scaling.fitted_exponent([10, 100, 1000], [1.0, 10.0, 100.0]) == pytest.approx(1.0)

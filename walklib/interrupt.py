@@ -17,12 +17,14 @@ stopped by Ctrl-C
 """
 from __future__ import annotations
 
+import _signal
 import contextlib
 import signal
 import threading
 
 #: Exit status of the ``walklib`` command after Ctrl-C (128 + SIGINT, the shell convention).
 EXIT_INTERRUPTED = 130
+_SIGINT = int(signal.SIGINT)
 
 
 def is_interrupt(error: BaseException) -> bool:
@@ -46,12 +48,13 @@ def casadi_interrupts():
     """
     seen = []
     previous = None
+    # _signal: the C functions behind the signal module (signal.signal adds a slow enum lookup).
     if threading.current_thread() is threading.main_thread() and \
-            signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            _signal.getsignal(_SIGINT) is signal.default_int_handler:
         def remember(signum, frame):
             seen.append(signum)
             signal.default_int_handler(signum, frame)  # raises KeyboardInterrupt, as always
-        previous = signal.signal(signal.SIGINT, remember)
+        previous = _signal.signal(_SIGINT, remember)
     try:
         yield
     except RuntimeError as error:
@@ -60,6 +63,6 @@ def casadi_interrupts():
         raise
     finally:
         if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+            _signal.signal(_SIGINT, previous)
     if seen:  # CasADi caught the KeyboardInterrupt and returned normally (IPOPT)
         raise KeyboardInterrupt

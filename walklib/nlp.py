@@ -8,6 +8,13 @@ Terrain angles, start and end speeds, the time budget and the walker's
 ``alpha`` are parameters, so one built problem serves every terrain and walker
 of the same length.
 
+Short windows (up to :data:`SQP_MAX_STEPS` steps, e.g. every terrain of the paper) are one SX
+expression graph solved by SQP (qrqp), with IPOPT as fallback; longer windows are solved by IPOPT
+(MUMPS, a sparse solver that is linear on this banded problem) on a formulation that maps one
+chunk of steps over the window, so that building it is linear in the number of steps too.
+Solvers are cached in a bounded cache and every CasADi call holds one lock
+(:mod:`walklib.solvercache`), so :func:`solve` may be called from any thread.
+
 The formulation never evaluates a square root or log of a negative number:
 ``vplus_k`` is bounded below by ``alpha + delta_k`` (the walker must rise past
 the landing angle), ``v_k`` is bounded away from zero, the mid-stance relation

@@ -79,7 +79,7 @@ def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
             f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed[k]):.3f} does not "
             f"carry it past the landing angle (it falls back)", status="fell back",
             hint="push off harder before the step (strategy 'min-work'), or lower the step")
-    lengths = terrain.horizontal_step_lengths(walker)
+    lengths = terrain.horizontal_step_lengths(walker, deltas)
     tau = s.step_time
     # Stride speed ending at footfall k: the step before the walk counts as nominal.
     prev_len = np.concatenate([[walker.step_length], lengths[:-1]])
@@ -95,7 +95,15 @@ def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
 
 
 def table(columns: dict) -> pd.DataFrame:
-    """The per-step DataFrame of :func:`walk_arrays`' columns, with their units in ``attrs["units"]``."""
+    """The per-step DataFrame of :func:`walk_arrays`' columns, with their units in ``attrs["units"]``.
+
+    Examples
+    --------
+    >>> w = Walker()
+    >>> steps = table(walk_arrays(Terrain.named("U"), [w.pushoff_impulse] * 13, w))
+    >>> steps.shape, steps.attrs["units"]["step_time"]
+    ((13, 10), 'mid-stance to mid-stance time (sqrt(L/g))')
+    """
     steps = pd.DataFrame(columns, copy=False)
     steps.attrs["units"] = dict(STEP_COLUMNS)
     return steps

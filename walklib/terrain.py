@@ -16,8 +16,8 @@ HEIGHT_UNIT = 0.075
 # Level steps padded before and after the uneven footfalls (paper Methods: "a padding of six steps").
 PAD = 6
 # Most footfalls a terrain may have. Planning time and memory grow linearly with the number of
-# footfalls (a 10,000-step min-work plan: about 1.5 s and 250 MB, benchmarks/README.md); the
-# limit refuses, before anything is allocated, the sizes that could only exhaust the machine.
+# footfalls (a 10,000-step min-work plan: under a second and 70 MB, benchmarks/README.md); the
+# limit refuses, before anything is allocated, sizes that would only exhaust time or memory.
 MAX_FOOTFALLS = 100_000
 
 # Height *changes* per uneven footfall, in units of HEIGHT_UNIT (data README, "Terrain profiles").
@@ -183,10 +183,13 @@ class Terrain:
                 f"within +-{validation.below(limit)} L (step length x sin(alpha)).")
         return delta
 
-    def horizontal_step_lengths(self, walker: Walker | None = None) -> np.ndarray:
-        """Horizontal distance covered by each step (L): ``S cos(delta)``."""
+    def horizontal_step_lengths(self, walker: Walker | None = None, deltas=None) -> np.ndarray:
+        """Horizontal distance covered by each step (L): ``S cos(delta)``.
+
+        ``deltas``: this terrain's landing angles for ``walker``, if already computed.
+        """
         walker = as_walker(walker)
-        return walker.step_length * np.cos(self.deltas(walker))
+        return walker.step_length * np.cos(self.deltas(walker) if deltas is None else deltas)
 
     def __repr__(self) -> str:
         return f"Terrain({self.name!r}, steps={len(self)}, pad={self.pad})"

@@ -1,0 +1,326 @@
+"""Benchmark: how planning grows with terrain length, and what it costs in memory (issue 8).
+
+Three parts, each comparing this checkout's walklib ("new") with the walklib of commit
+``BASELINE`` ("old": the last commit before issue 8, extracted with ``git archive``):
+
+1. **Scaling.** A full-horizon min-work plan, ``walklib.plan(terrain)``, on terrains of N = 10
+   ... 10,000 footfalls: the paper's C1 height changes repeated (level padding of 6 steps each
+   side included in N). Each (path, N) runs in a fresh process, so the time is the first call
+   (solver build included) and the peak resident size (``ru_maxrss``, which sees CasADi's C++
+   allocations too) is that of the plan alone; the second call (solver cached) is timed too.
+   The old path only up to N = 800, each run capped at ``--old-cap`` seconds. Reactive and
+   tight plans of the new path at a few N. Fitted exponent: least-squares slope of log(time)
+   against log(N).
+2. **Memory over many lengths.** One process plans ``--lengths`` different terrain lengths
+   (13, 14, ...) and reports its resident size as it goes; the old path for 200 lengths.
+3. **The paper's terrains.** ``walklib.plan(name)`` for each of the seven terrains, old and new
+   imported side by side in one process and timed interleaved (min and median of R calls).
+
+Run from the project root (about 4 minutes)::
+
+    .venv/bin/python benchmarks/bench_scaling.py
+    .venv/bin/python benchmarks/bench_scaling.py --quick            # N <= 1000, 300 lengths
+    .venv/bin/python benchmarks/bench_scaling.py --json scaling.json
+"""
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as in bench_plan.py, before NumPy loads
+
+import argparse
+import importlib
+import json
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from bench_plan import machine_info, machine_line  # noqa: E402
+
+#: The last commit before issue 8 (thread safety, linear scaling, bounded memory).
+BASELINE = "6a828d6"
+SIZES = (10, 20, 50, 100, 200, 500, 800, 1000, 2000, 5000, 10000)
+CROSSOVER_SIZES = (28, 60, 100, 128, 160, 200, 300)
+OLD_MAX_N = 800
+STRATEGY_SIZES = (100, 1000, 10000)
+
+# One measurement in a fresh process: prints a JSON line. PYTHONPATH selects old or new walklib.
+_CHILD = textwrap.dedent("""
+    import json, resource, sys, time
+    import numpy as np
+    import walklib
+    from walklib.terrain import HEIGHT_UNIT, PROFILES
+    n, strategy = int(sys.argv[1]), sys.argv[2]
+    def rss_mb():
+        return int(open("/proc/self/statm").read().split()[1]) * 4096 / 2**20
+    changes = np.array([float(c) for c in PROFILES["C1"]]) * HEIGHT_UNIT
+    pad = 6 if n >= 20 else 0
+    heights = np.cumsum(np.resize(changes, n - 2 * pad))
+    terrain = walklib.Terrain.from_heights(heights, pad=pad)
+    base = rss_mb()
+    w0, c0 = time.perf_counter(), time.process_time()
+    p = walklib.plan(terrain, strategy=strategy)
+    first, first_cpu = time.perf_counter() - w0, time.process_time() - c0
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    w0 = time.perf_counter()
+    walklib.plan(terrain, strategy=strategy)
+    again = time.perf_counter() - w0
+    print(json.dumps({"n": len(terrain), "first_s": first, "first_cpu_s": first_cpu, "again_s": again,
+                      "peak_mb": peak, "import_rss_mb": base, "work_change_percent": p.work_change_percent}))
+""")
+
+_LENGTHS_CHILD = textwrap.dedent("""
+    import json, resource, sys, time
+    import numpy as np
+    import walklib
+    count = int(sys.argv[1])
+    def rss_mb():
+        return int(open("/proc/self/statm").read().split()[1]) * 4096 / 2**20
+    rows, start, t0 = [], rss_mb(), time.perf_counter()
+    for k in range(count):  # 13, 14, ... footfalls: a new window length every time
+        walklib.plan(walklib.Terrain.from_heights(np.full(k + 1, 0.05)))
+        if (k + 1) % max(count // 10, 1) == 0:
+            rows.append({"lengths": k + 1, "longest": k + 13, "rss_mb": rss_mb(),
+                         "elapsed_s": time.perf_counter() - t0})
+    print(json.dumps({"start_rss_mb": start, "rows": rows,
+                      "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+""")
+
+
+def extract_baseline(dest: Path, package: str = "walklib") -> Path:
+    """``walklib/`` of commit BASELINE into ``dest/<package>``; returns ``dest``."""
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", BASELINE, "walklib"],
+                             capture_output=True, check=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
+    if package != "walklib":
+        shutil.move(str(dest / "walklib"), str(dest / package))
+    return dest
+
+
+def run_child(code: str, args, old_dir: Path | None, timeout: float):
+    """Run a child script with the new (installed) or old (``old_dir``) walklib: its JSON, or None."""
+    env = dict(os.environ)
+    if old_dir is not None:
+        env["PYTHONPATH"] = str(old_dir)
+    try:
+        result = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True,
+                                text=True, timeout=timeout, env=env, cwd=tempfile.gettempdir())
+    except subprocess.TimeoutExpired:
+        return None
+    if result.returncode != 0:
+        raise RuntimeError(f"benchmark child failed: {result.stderr.strip()[-500:]}")
+    return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+def measure_plan(n: int, strategy: str = "min-work", old_dir: Path | None = None, timeout: float = 120):
+    """First and second ``plan()`` of an n-footfall terrain in a fresh process (None on timeout)."""
+    return run_child(_CHILD, [n, strategy], old_dir, timeout)
+
+
+def fitted_exponent(ns, times) -> float:
+    """Slope of log(time) against log(N), least squares."""
+    return float(np.polyfit(np.log(ns), np.log(times), 1)[0])
+
+
+def scaling(sizes, old_dir, old_cap: float, repeats: int) -> dict:
+    rows = []
+    for n in sizes:
+        new = [measure_plan(n) for _ in range(repeats)]
+        best = min(new, key=lambda r: r["first_s"])
+        row = {"n": n, "new": best, "new_runs": new}
+        if n <= OLD_MAX_N:
+            row["old"] = measure_plan(n, old_dir=old_dir, timeout=old_cap)
+        rows.append(row)
+        old = row.get("old")
+        print(f"  N={n}: new {best['first_s']:.3f} s ({best['peak_mb']:.0f} MB)"
+              + (f", old {old['first_s']:.3f} s ({old['peak_mb']:.0f} MB)" if old else
+                 (", old: over the cap" if n <= OLD_MAX_N else "")), file=sys.stderr, flush=True)
+    return {"rows": rows}
+
+
+def strategies(sizes) -> list:
+    out = []
+    for strategy in ("reactive", "tight"):
+        for n in sizes:
+            out.append({"strategy": strategy, **measure_plan(n, strategy)})
+    return out
+
+
+def lengths(count: int, old_count: int, old_dir) -> dict:
+    return {"new": run_child(_LENGTHS_CHILD, [count], None, timeout=1800),
+            "old": run_child(_LENGTHS_CHILD, [old_count], old_dir, timeout=1800)}
+
+
+def crossover(sizes, repeats: int = 5) -> list:
+    """SQP on one SX graph against IPOPT on the mapped formulation, same window, one process.
+
+    Build (solver construction) and solve (warm: the solver cached, best of ``repeats``) of a
+    min-work window on the C1-like terrain; this sets ``walklib.nlp.SQP_MAX_STEPS``.
+    """
+    from walklib import Terrain, Walker, nlp
+    from walklib.terrain import HEIGHT_UNIT, PROFILES
+    w = Walker()
+    changes = np.array([float(c) for c in PROFILES["C1"]]) * HEIGHT_UNIT
+    rows = []
+    for n in sizes:
+        deltas = Terrain.from_heights(np.cumsum(np.resize(changes, n - 12))).deltas(w)
+        row = {"n": n}
+        for label, method, mapped in (("sqp", "sqpmethod", False), ("ipopt_mapped", "ipopt", True)):
+            window = nlp.Window(n)
+            nlp.build.cache_clear()
+            t0 = time.perf_counter()
+            solver = nlp.build(window, method, mapped=mapped)
+            row[f"{label}_build_s"] = time.perf_counter() - t0
+            p = np.concatenate([deltas, [w.midstance_speed, w.midstance_speed, n * w.step_time, w.alpha,
+                                         w.step_time]])
+            lbx = np.concatenate([np.zeros(n), w.alpha + deltas + nlp.RISE_MARGIN,
+                                  np.full(n, nlp.MIN_MIDSTANCE_SPEED)])
+            x0 = np.maximum(nlp.initial_guess(n, w), lbx + 1e-9)
+            if mapped:
+                lbx, x0 = nlp._step_by_step(lbx, n), nlp._step_by_step(x0, n)
+            times = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                solver(x0=x0, p=p, lbx=lbx, ubx=np.inf, lbg=0, ubg=0)
+                times.append(time.perf_counter() - t0)
+            assert solver.stats()["success"], (label, n)
+            row[f"{label}_solve_s"] = min(times)
+        rows.append(row)
+    nlp.build.cache_clear()
+    return rows
+
+
+def paper_terrains(repeats: int) -> list:
+    """Old and new ``plan(name)`` in one process, interleaved, after a warm-up of each."""
+    with tempfile.TemporaryDirectory() as tmp:
+        sys.path.insert(0, str(extract_baseline(Path(tmp), "walklib_old")))
+        try:
+            old = importlib.import_module("walklib_old")
+        finally:
+            sys.path.pop(0)
+        import walklib
+        rows = []
+        for name in walklib.TERRAIN_NAMES:
+            old.plan(name), walklib.plan(name)  # build both solvers first
+            t_old, t_new = [], []
+            for _ in range(repeats):
+                for fn, acc in ((old.plan, t_old), (walklib.plan, t_new)):
+                    t0 = time.perf_counter()
+                    fn(name)
+                    acc.append(time.perf_counter() - t0)
+            diff = float(np.max(np.abs(old.plan(name).steps.to_numpy(float)
+                                       - walklib.plan(name).steps.to_numpy(float))))
+            rows.append({"terrain": name, "n": len(walklib.Terrain.named(name)),
+                         "old_min_ms": 1e3 * min(t_old), "old_median_ms": 1e3 * statistics.median(t_old),
+                         "new_min_ms": 1e3 * min(t_new), "new_median_ms": 1e3 * statistics.median(t_new),
+                         "max_abs_diff": diff})
+    return rows
+
+
+def report(results: dict) -> str:
+    lines = [machine_line(results["machine"]), ""]
+    rows = results["scaling"]["rows"]
+    lines += ["### Full-horizon min-work plan against terrain length",
+              "",
+              "Fresh process per row: first `plan()` (solver build included), wall time, best of "
+              f"{len(rows[0]['new_runs'])}; CPU time of that run; second call with the solver cached; "
+              "peak resident size of the process (import included, about "
+              f"{rows[0]['new']['import_rss_mb']:.0f} MB). Old: walklib at `{BASELINE}`, one run, capped "
+              f"at {results['old_cap_s']:.0f} s.",
+              "",
+              "| N | new first (s) | new CPU (s) | new again (s) | new peak (MB) | old first (s) | old peak (MB) | old / new |",
+              "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        new, old = r["new"], r.get("old")
+        if old:
+            old_cols = f"{old['first_s']:.3f} | {old['peak_mb']:.0f} | {old['first_s'] / new['first_s']:.1f}x"
+        elif r["n"] <= OLD_MAX_N:
+            old_cols = f"> {results['old_cap_s']:.0f} | | "
+        else:
+            old_cols = "not run | | "
+        lines.append(f"| {new['n']} | {new['first_s']:.4f} | {new['first_cpu_s']:.4f} | {new['again_s']:.4f} | "
+                     f"{new['peak_mb']:.0f} | {old_cols} |")
+    big = [r for r in rows if r["n"] >= 1000]
+    exp_new = fitted_exponent([r["new"]["n"] for r in big], [r["new"]["first_s"] for r in big])
+    exp_cpu = fitted_exponent([r["new"]["n"] for r in big], [r["new"]["first_cpu_s"] for r in big])
+    exp_all = fitted_exponent([r["new"]["n"] for r in rows if r["n"] >= 100],
+                              [r["new"]["first_s"] for r in rows if r["n"] >= 100])
+    old_rows = [r for r in rows if r.get("old") and r["n"] >= 200]
+    lines += ["", f"- Fitted exponent, new, N = 1,000-10,000: {exp_new:.2f} (wall), {exp_cpu:.2f} (CPU); "
+                  f"N = 100-10,000: {exp_all:.2f}."]
+    if len(old_rows) >= 2:
+        exp_old = fitted_exponent([r["old"]["n"] for r in old_rows], [r["old"]["first_s"] for r in old_rows])
+        lines.append(f"- Fitted exponent, old, N = {old_rows[0]['n']}-{old_rows[-1]['n']}: {exp_old:.2f}.")
+    lines += ["", "Reactive and tight plans (new path, fresh process, first call):", "",
+              "| strategy | N | first (s) | CPU (s) | again (s) | peak (MB) |", "|---|---:|---:|---:|---:|---:|"]
+    for r in results["strategies"]:
+        lines.append(f"| {r['strategy']} | {r['n']} | {r['first_s']:.3f} | {r['first_cpu_s']:.3f} | "
+                     f"{r['again_s']:.3f} | {r['peak_mb']:.0f} |")
+    for path in ("new", "old"):
+        m = results["lengths"][path]
+        lines += ["", f"Resident size while planning {m['rows'][-1]['lengths']} different lengths ({path} path, "
+                      f"one process, 13 to {m['rows'][-1]['longest']} footfalls; "
+                      f"{m['start_rss_mb']:.0f} MB after import, peak {m['peak_mb']:.0f} MB):", "",
+                  "| lengths planned | longest | RSS (MB) | elapsed (s) |", "|---:|---:|---:|---:|"]
+        lines += [f"| {r['lengths']} | {r['longest']} | {r['rss_mb']:.0f} | {r['elapsed_s']:.1f} |"
+                  for r in m["rows"]]
+    lines += ["", "Crossover: a min-work window solved by SQP on one SX graph or by IPOPT on the mapped "
+                  "formulation, one process; build, and solve with the solver built (best of several), ms. "
+                  f"walklib uses SQP up to `SQP_MAX_STEPS` steps.", "",
+              "| N | SQP build | SQP solve | IPOPT mapped build | IPOPT mapped solve |", "|---:|---:|---:|---:|---:|"]
+    lines += [f"| {r['n']} | {1e3 * r['sqp_build_s']:.1f} | {1e3 * r['sqp_solve_s']:.2f} | "
+              f"{1e3 * r['ipopt_mapped_build_s']:.1f} | {1e3 * r['ipopt_mapped_solve_s']:.2f} |"
+              for r in results["crossover"]]
+    lines += ["", f"`walklib.plan(name)` on the paper's terrains, old and new in one process, interleaved, "
+                  f"R = {results['paper_repeats']} (ms):", "",
+              "| terrain | N | old min | old median | new min | new median | max abs diff |",
+              "|---|---:|---:|---:|---:|---:|---:|"]
+    for r in results["paper"]:
+        lines.append(f"| {r['terrain']} | {r['n']} | {r['old_min_ms']:.3f} | {r['old_median_ms']:.3f} | "
+                     f"{r['new_min_ms']:.3f} | {r['new_median_ms']:.3f} | {r['max_abs_diff']:.1e} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="N <= 1000, 300 lengths, fewer repeats")
+    parser.add_argument("--repeats", type=int, default=3, help="fresh-process runs per N (new path)")
+    parser.add_argument("--old-cap", type=float, default=60.0, help="time cap per old-path run (s)")
+    parser.add_argument("--lengths", type=int, default=1000, help="different lengths planned (new path)")
+    parser.add_argument("--json", metavar="PATH", help="also write all numbers as JSON")
+    args = parser.parse_args(argv)
+    sizes = [n for n in SIZES if n <= 1000] if args.quick else list(SIZES)
+    count = 300 if args.quick else args.lengths
+    repeats = 1 if args.quick else args.repeats
+    results = {"machine": machine_info(), "old_cap_s": args.old_cap, "baseline": BASELINE}
+    with tempfile.TemporaryDirectory() as tmp:
+        old_dir = extract_baseline(Path(tmp))
+        print("scaling ...", file=sys.stderr, flush=True)
+        results["scaling"] = scaling(sizes, old_dir, args.old_cap, repeats)
+        print("reactive and tight ...", file=sys.stderr, flush=True)
+        results["strategies"] = strategies([n for n in STRATEGY_SIZES if n <= max(sizes)])
+        print("many lengths ...", file=sys.stderr, flush=True)
+        results["lengths"] = lengths(count, 200, old_dir)
+    print("crossover ...", file=sys.stderr, flush=True)
+    results["crossover"] = crossover(CROSSOVER_SIZES, 3 if args.quick else 7)
+    results["paper_repeats"] = 20 if args.quick else 200
+    print("paper terrains ...", file=sys.stderr, flush=True)
+    results["paper"] = paper_terrains(results["paper_repeats"])
+    results["markdown"] = report(results)
+    print(results["markdown"])
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
