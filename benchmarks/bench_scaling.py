@@ -70,12 +70,13 @@ _CHILD = textwrap.dedent("""
     w0, c0 = time.perf_counter(), time.process_time()
     p = walklib.plan(terrain, strategy=strategy)
     first, first_cpu = time.perf_counter() - w0, time.process_time() - c0
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    peak, after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, rss_mb()
     w0 = time.perf_counter()
     walklib.plan(terrain, strategy=strategy)
     again = time.perf_counter() - w0
     print(json.dumps({"n": len(terrain), "first_s": first, "first_cpu_s": first_cpu, "again_s": again,
-                      "peak_mb": peak, "import_rss_mb": base, "work_change_percent": p.work_change_percent}))
+                      "peak_mb": peak, "import_rss_mb": base, "rss_after_mb": after,
+                      "work_change_percent": p.work_change_percent}))
 """)
 
 _LENGTHS_CHILD = textwrap.dedent("""
@@ -229,26 +230,31 @@ def paper_terrains(repeats: int) -> list:
 def report(results: dict) -> str:
     lines = [machine_line(results["machine"]), ""]
     rows = results["scaling"]["rows"]
-    lines += ["### Full-horizon min-work plan against terrain length",
+    lines += ["#### Full-horizon min-work plan against terrain length",
               "",
               "Fresh process per row: first `plan()` (solver build included), wall time, best of "
               f"{len(rows[0]['new_runs'])}; CPU time of that run; second call with the solver cached; "
-              "peak resident size of the process (import included, about "
-              f"{rows[0]['new']['import_rss_mb']:.0f} MB). Old: walklib at `{BASELINE}`, one run, capped "
-              f"at {results['old_cap_s']:.0f} s.",
+              "peak resident size of the process (`ru_maxrss`; importing walklib alone peaks at about "
+              f"{rows[0]['new']['peak_mb']:.0f} MB and leaves {rows[0]['new']['import_rss_mb']:.0f} MB) "
+              "and the resident size the plan adds (after it, minus after import). Old: walklib at "
+              f"`{BASELINE}`, one run, capped at {results['old_cap_s']:.0f} s.",
               "",
-              "| N | new first (s) | new CPU (s) | new again (s) | new peak (MB) | old first (s) | old peak (MB) | old / new |",
-              "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+              "| N | new first (s) | new CPU (s) | new again (s) | new peak (MB) | new added (MB) "
+              "| old first (s) | old peak (MB) | old added (MB) | old / new |",
+              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         new, old = r["new"], r.get("old")
         if old:
-            old_cols = f"{old['first_s']:.3f} | {old['peak_mb']:.0f} | {old['first_s'] / new['first_s']:.1f}x"
+            old_cols = (f"{old['first_s']:.3f} | {old['peak_mb']:.0f} | "
+                        f"{old['rss_after_mb'] - old['import_rss_mb']:.0f} | "
+                        f"{old['first_s'] / new['first_s']:.1f}x")
         elif r["n"] <= OLD_MAX_N:
-            old_cols = f"> {results['old_cap_s']:.0f} | | "
+            old_cols = f"> {results['old_cap_s']:.0f} | | | "
         else:
-            old_cols = "not run | | "
-        lines.append(f"| {new['n']} | {new['first_s']:.4f} | {new['first_cpu_s']:.4f} | {new['again_s']:.4f} | "
-                     f"{new['peak_mb']:.0f} | {old_cols} |")
+            old_cols = "not run | | | "
+        lines.append(f"| {new['n']} | {new['first_s']:.4f} | {new['first_cpu_s']:.4f} | "
+                     f"{new['again_s']:.4f} | {new['peak_mb']:.0f} | "
+                     f"{new['rss_after_mb'] - new['import_rss_mb']:.0f} | {old_cols} |")
     big = [r for r in rows if r["n"] >= 1000]
     exp_new = fitted_exponent([r["new"]["n"] for r in big], [r["new"]["first_s"] for r in big])
     exp_cpu = fitted_exponent([r["new"]["n"] for r in big], [r["new"]["first_cpu_s"] for r in big])

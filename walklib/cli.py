@@ -47,8 +47,8 @@ def _add_terrain_and_walker(p: argparse.ArgumentParser):
     where.add_argument("--heights", type=_heights, metavar="H1,H2,...",
                        help="absolute heights (leg lengths) of the uneven footfalls; negative: --heights=-0.05,0")
     where.add_argument("--heights-file", metavar="FILE",
-                       help="the same heights from a file: one per line, or a CSV with a 'height' column; "
-                            "- reads standard input")
+                       help="the same heights from a file: one per line, or a CSV with a "
+                            "'height' column; - reads standard input")
     p.add_argument("--alpha", type=float, default=ALPHA, help=f"half inter-leg angle, rad (default {ALPHA})")
     p.add_argument("--midstance-speed", type=float, default=MIDSTANCE_SPEED,
                    help=f"nominal mid-stance speed, sqrt(gL) (default {MIDSTANCE_SPEED})")
@@ -149,7 +149,8 @@ def main(argv=None) -> int:
     try:
         with _without_casadi_warnings():
             args = parser.parse_args(argv)
-            {"plan": _cmd_plan, "sweep": _cmd_sweep, "reproduce": _cmd_reproduce}[args.command](args)
+            commands = {"plan": _cmd_plan, "sweep": _cmd_sweep, "reproduce": _cmd_reproduce}
+            commands[args.command](args)
     except (_UsageError, ValueError, PlanError, DataError) as e:
         _error(f"walklib: error: {e}")
         return EXIT_ERROR
@@ -159,7 +160,8 @@ def main(argv=None) -> int:
         _error("walklib: interrupted")
         return EXIT_INTERRUPTED
     except MemoryError:
-        _error("walklib: error: out of memory; plan a shorter terrain (fewer footfalls, smaller --pad)")
+        _error("walklib: error: out of memory; plan a shorter terrain (fewer footfalls, "
+               "smaller --pad)")
         return EXIT_ERROR
     except Exception as e:  # last resort: never show a traceback
         _error(f"walklib: internal error: {type(e).__name__}: {e} (please report it)")
@@ -173,7 +175,7 @@ def _error(message: str) -> None:
 
 
 class _DropCasadiWarnings:
-    """A stderr that passes everything through except CasADi's ``CasADi - ... WARNING(...)`` lines."""
+    """A stderr that passes everything on except CasADi's ``CasADi - ... WARNING(...)`` lines."""
 
     def __init__(self, stream):
         self._stream, self._pending = stream, ""

@@ -51,10 +51,10 @@ def receding_horizon(terrain: Terrain, walker: Walker, horizon, warm_start: bool
     deltas = terrain.deltas(walker)
     n, T, V = len(terrain), walker.step_time, walker.midstance_speed
     if n == 1 and m >= 2:
-        raise PlanError(f"a {m}-step horizon cannot end a 1-step walk at nominal speed and time: one push-off "
-                        "cannot meet both", status="too few steps",
-                        hint="pad the terrain with level steps (pad=6; on the command line --pad 6), "
-                             "or use horizon 1 (nominal time only)")
+        raise PlanError(f"a {m}-step horizon cannot end a 1-step walk at nominal speed and time: "
+                        "one push-off cannot meet both", status="too few steps",
+                        hint="pad the terrain with level steps (pad=6; on the command line "
+                             "--pad 6), or use horizon 1 (nominal time only)")
     impulses = np.empty(n)
     v, elapsed, x_prev = V, 0.0, None
     k = 0

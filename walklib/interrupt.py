@@ -2,15 +2,16 @@
 
 While a solver runs, CasADi checks for Ctrl-C (SIGINT) between iterations and stops: SQP
 raises a ``RuntimeError`` whose message names ``KeyboardInterrupt``, IPOPT returns a failure
-status. walklib turns both back into ``KeyboardInterrupt``, so that Ctrl-C stops a long plan or sweep within one solver
-iteration in Python as anywhere else, and the ``walklib`` command exits with
+status. walklib turns both back into ``KeyboardInterrupt``, so that Ctrl-C stops a long plan
+or sweep within one solver iteration in Python as anywhere else, and the ``walklib`` command
+exits with
 :data:`EXIT_INTERRUPTED` after printing ``walklib: interrupted``.
 
 Examples
 --------
 >>> try:
 ...     with casadi_interrupts():
-...         raise RuntimeError("Error in Function::call for 'solver' [Sqpmethod]: KeyboardInterrupt")
+...         raise RuntimeError("Function::call for 'solver' [Sqpmethod]: KeyboardInterrupt")
 ... except KeyboardInterrupt:
 ...     print("stopped by Ctrl-C")
 stopped by Ctrl-C
@@ -32,8 +33,10 @@ def is_interrupt(error: BaseException) -> bool:
 
     Examples
     --------
-    >>> is_interrupt(RuntimeError(".../function.cpp:514:\\nKeyboardInterrupt")), is_interrupt(ValueError("x"))
-    (True, False)
+    >>> is_interrupt(RuntimeError(".../function.cpp:514:\\nKeyboardInterrupt"))
+    True
+    >>> is_interrupt(ValueError("x"))
+    False
     """
     return isinstance(error, RuntimeError) and "KeyboardInterrupt" in str(error)
 

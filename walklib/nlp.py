@@ -60,7 +60,8 @@ CHUNK_STEPS = 16
 # Quiet solvers: no banners, no per-iteration lines, and no CasADi WARNING lines on stderr for
 # evaluations that hit a NaN or Inf on the way (the status says whether the solve succeeded).
 # The parametric multipliers (lam_p) are not used, and computing them only adds warnings.
-_QUIET = {"print_time": False, "error_on_fail": False, "show_eval_warnings": False, "calc_lam_p": False}
+_QUIET = {"print_time": False, "error_on_fail": False, "show_eval_warnings": False,
+          "calc_lam_p": False}
 _SQP_OPTIONS = {
     **_QUIET, "qpsol": "qrqp",
     "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
@@ -95,7 +96,8 @@ class Window:
     total_time: bool = True
 
     def __post_init__(self):
-        object.__setattr__(self, "n", validation.whole(self.n, "window length n", minimum=1, what="steps"))
+        n = validation.whole(self.n, "window length n", minimum=1, what="steps")
+        object.__setattr__(self, "n", n)
         if self.objective not in ("work", "timing"):
             raise ValueError(f"unknown objective {self.objective!r}: use 'work' or 'timing'.")
 
@@ -241,8 +243,8 @@ def _mapped_problem(window: Window) -> dict:
         g.append(x[3 * n - 1] - v_end)
     if window.total_time:
         g.append(sum(tau[1:], tau[0]) - budget)
-    return {"x": x, "p": ca.vertcat(delta, v0, v_end, budget, alpha, T), "f": sum(cost[1:], cost[0]),
-            "g": ca.vertcat(*g)}
+    return {"x": x, "p": ca.vertcat(delta, v0, v_end, budget, alpha, T),
+            "f": sum(cost[1:], cost[0]), "g": ca.vertcat(*g)}
 
 
 def _is_mapped(window: Window, method: str) -> bool:
@@ -287,11 +289,12 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
     n = window.n
     delta = np.asarray(delta, dtype=float)
     if delta.shape != (n,):
-        raise ValueError(f"a window of {n} steps needs {n} landing angles, got shape {delta.shape}.")
+        raise ValueError(f"a window of {n} steps needs {n} landing angles, "
+                         f"got shape {delta.shape}.")
     for end, speed in (("start", v0), ("end", v_end)):
         if not speed >= MIN_MIDSTANCE_SPEED:
-            raise PlanError(f"the {end} mid-stance speed {speed!r} sqrt(gL) is below the optimizer's smallest, "
-                            f"{MIN_MIDSTANCE_SPEED}", status="speed too low",
+            raise PlanError(f"the {end} mid-stance speed {speed!r} sqrt(gL) is below the "
+                            f"optimizer's smallest, {MIN_MIDSTANCE_SPEED}", status="speed too low",
                             hint="use a walker with a higher mid-stance speed")
     lbx = np.concatenate([np.zeros(n), walker.alpha + delta + RISE_MARGIN, np.full(n, MIN_MIDSTANCE_SPEED)])
     x0 = initial_guess(n, walker) if x0 is None else np.asarray(x0, dtype=float)
@@ -314,6 +317,6 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
             return Solution(impulses=x[:n].copy(), x=x, status=status)
     raise PlanError(
         f"the optimizer found no {window.objective}-optimal plan over {n} steps", status=status,
-        hint="check that the terrain is walkable (smaller height changes), give it more level steps "
-             "before and after the uneven ones (pad=..., on the command line --pad), use a longer "
-             "horizon, or a walker with a higher mid-stance speed")
+        hint="check that the terrain is walkable (smaller height changes), give it more level "
+             "steps before and after the uneven ones (pad=..., on the command line --pad), use a "
+             "longer horizon, or a walker with a higher mid-stance speed")

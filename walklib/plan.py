@@ -147,7 +147,8 @@ def plan(terrain: Terrain | str, walker: Walker | None = None, strategy: str = "
     impulses = STRATEGIES[strategy](terrain, walker, horizon)
     columns = walk_arrays(terrain, impulses, walker)
     _check_constraints(strategy, horizon, terrain, walker, columns)
-    return Plan(steps=table(columns), terrain=terrain, walker=walker, strategy=strategy, horizon=horizon)
+    return Plan(steps=table(columns), terrain=terrain, walker=walker, strategy=strategy,
+                horizon=horizon)
 
 
 def as_terrain(terrain) -> Terrain:
@@ -160,7 +161,8 @@ def as_terrain(terrain) -> Terrain:
     >>> as_terrain([0.1, 0.2])
     Traceback (most recent call last):
     ...
-    TypeError: terrain must be a walklib.Terrain or the name of one of the paper's terrains, got [0.1, 0.2] of type list: for your own heights pass Terrain.from_heights([0.1, 0.2]).
+    TypeError: terrain must be a walklib.Terrain or the name of one of the paper's terrains,
+    got [0.1, 0.2] of type list: for your own heights pass Terrain.from_heights([0.1, 0.2]).
     """
     if isinstance(terrain, str):
         return Terrain.named(terrain)
@@ -168,9 +170,9 @@ def as_terrain(terrain) -> Terrain:
         example = "[0.05, 0.1, 0.0]"
         if isinstance(terrain, (list, tuple, np.ndarray)) and 0 < np.size(terrain) <= 8:
             example = repr(list(np.ravel(terrain).tolist()))
-        raise TypeError(f"terrain must be a walklib.Terrain or the name of one of the paper's terrains, got "
-                        f"{_short(terrain)} of type {type(terrain).__name__}: for your own heights pass "
-                        f"Terrain.from_heights({example}).")
+        raise TypeError(f"terrain must be a walklib.Terrain or the name of one of the paper's "
+                        f"terrains, got {_short(terrain)} of type {type(terrain).__name__}: for "
+                        f"your own heights pass Terrain.from_heights({example}).")
     return terrain
 
 

@@ -66,7 +66,7 @@ def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
     """
     walker = as_walker(walker)
     deltas = terrain.deltas(walker)
-    impulses = np.array(impulses, dtype=float)  # a copy: the table must not change with the caller's array
+    impulses = np.array(impulses, dtype=float)  # a copy: the table keeps its own
     if impulses.shape != deltas.shape:
         raise ValueError(f"need one push-off per step: {len(deltas)} steps, got {impulses.size} impulses.")
     n = len(deltas)
@@ -76,8 +76,8 @@ def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
         k = int(fell[0])
         raise PlanError(
             f"the walker cannot reach mid-stance after footfall i={k - terrain.pad} of terrain "
-            f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed[k]):.3f} does not "
-            f"carry it past the landing angle (it falls back)", status="fell back",
+            f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed[k]):.3f} "
+            "does not carry it past the landing angle (it falls back)", status="fell back",
             hint="push off harder before the step (strategy 'min-work'), or lower the step")
     lengths = terrain.horizontal_step_lengths(walker, deltas)
     tau = s.step_time
@@ -95,7 +95,7 @@ def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
 
 
 def table(columns: dict) -> pd.DataFrame:
-    """The per-step DataFrame of :func:`walk_arrays`' columns, with their units in ``attrs["units"]``.
+    """The per-step DataFrame of :func:`walk_arrays`' columns, units in ``attrs["units"]``.
 
     Examples
     --------

@@ -234,7 +234,7 @@ def step(v, impulse, delta, alpha):
 
 
 def _rise_to_midstance(v_plus, delta, alpha):
-    """Mid-stance speed after the transition; NaN where the walker does not rise past the landing angle."""
+    """Mid-stance speed after the transition; NaN where the walker does not rise past ``delta``."""
     energy = midstance_speed_squared(v_plus, delta, alpha)
     lib = _lib(v_plus, delta, alpha)
     if lib is _CASADI:
@@ -248,7 +248,7 @@ def _rise_to_midstance(v_plus, delta, alpha):
 
 
 def walk(v0, impulses, deltas, alpha) -> Step:
-    """Walk step after step from mid-stance speed ``v0``: :func:`step` applied to each footfall in turn.
+    """Walk step after step from mid-stance speed ``v0``: :func:`step` on each footfall in turn.
 
     Each step starts from the mid-stance speed the previous one ended with. The
     chain of speeds is computed with Python floats (one step is a few scalar
@@ -281,8 +281,8 @@ def walk(v0, impulses, deltas, alpha) -> Step:
     impulses = np.asarray(impulses, dtype=float)
     deltas = np.asarray(deltas, dtype=float)
     if impulses.shape != deltas.shape or deltas.ndim != 1:
-        raise ValueError(f"walk needs one push-off impulse per landing angle (1-D arrays), got shapes "
-                         f"{impulses.shape} and {deltas.shape}.")
+        raise ValueError(f"walk needs one push-off impulse per landing angle (1-D arrays), got "
+                         f"shapes {impulses.shape} and {deltas.shape}.")
     alpha = float(alpha)
     pre, post, rise = pre_transition_speed, post_transition_speed, _rise_to_midstance
     starts, v = [], float(v0)

@@ -66,4 +66,6 @@ def no_compensation(terrain: Terrain, walker: Walker, horizon=None) -> np.ndarra
 def _need_steps(n: int, minimum: int, strategy: str, what: str = "steps"):
     if n < minimum:
         raise PlanError(f"strategy {strategy!r} needs at least {minimum} {what}, the terrain has {n}",
-                        status="too few steps", hint="pad the terrain with more level steps (pad=6; on the command line --pad 6)")
+                        status="too few steps",
+                        hint="pad the terrain with more level steps (pad=6; on the command line "
+                             "--pad 6)")

@@ -50,8 +50,8 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
     terrain, walker = as_terrain(terrain), as_walker(walker)
     horizons = range(2, len(terrain) + 1) if horizons is None else horizons
     if isinstance(horizons, (str, bytes)) or not isinstance(horizons, Iterable):
-        raise TypeError(f"horizons must be an iterable of whole numbers of steps, e.g. range(2, 9), "
-                        f"got {horizons!r}.")
+        raise TypeError(f"horizons must be an iterable of whole numbers of steps, e.g. "
+                        f"range(2, 9), got {horizons!r}.")
     horizons = [check_horizon(m) for m in horizons]
     level = not np.any(terrain.height_changes(walker))
     full = plan(terrain, walker)
@@ -62,7 +62,8 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
         plans[m] = p
         rows.append({"horizon": m, "total_work": p.total_work, "work_change_percent": p.work_change_percent,
                      "work_per_step": p.total_work / len(p.steps),
-                     "corr_full": np.nan if level else _corr(p.steps.stride_speed, full.steps.stride_speed)})
+                     "corr_full": np.nan if level else _corr(p.steps.stride_speed,
+                                                             full.steps.stride_speed)})
     table = pd.DataFrame(rows, columns=list(SWEEP_COLUMNS))
     return (table, plans) if return_plans else table
 

@@ -60,13 +60,14 @@ class Terrain:
     def __post_init__(self):
         if not isinstance(self.name, str):
             raise TypeError(f"terrain name must be a string, got {self.name!r}.")
-        object.__setattr__(self, "pad", validation.whole(self.pad, "pad", minimum=0, what="level steps"))
+        pad = validation.whole(self.pad, "pad", minimum=0, what="level steps")
+        object.__setattr__(self, "pad", pad)
         h = _as_heights(self.heights, self.name)
         if h.size > MAX_FOOTFALLS:
             raise ValueError(_too_long(self.name, h.size))
         if 2 * self.pad > h.size:
-            raise ValueError(f"terrain {self.name!r} has {h.size} footfalls, fewer than its two paddings of "
-                             f"pad={self.pad} level steps.")
+            raise ValueError(f"terrain {self.name!r} has {h.size} footfalls, fewer than its two "
+                             f"paddings of pad={self.pad} level steps.")
         if h.size == 0:
             raise ValueError(f"terrain {self.name!r} has no footfalls: give at least one height.")
         if not np.all(np.isfinite(h)):
@@ -77,8 +78,9 @@ class Terrain:
         if np.any(np.abs(db) >= 1.0):
             k = int(np.flatnonzero(np.abs(db) >= 1.0)[0])
             raise ValueError(
-                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step i={k - self.pad} is a "
-                "leg length or more; no inverted pendulum can step that far. Heights are in leg lengths.")
+                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step "
+                f"i={k - self.pad} is a leg length or more; no inverted pendulum can step that "
+                "far. Heights are in leg lengths.")
         object.__setattr__(self, "heights", tuple(h.tolist()))
 
     # --- constructors ------------------------------------------------------
@@ -96,7 +98,8 @@ class Terrain:
         """
         if not isinstance(name, str):
             raise TypeError(f"a terrain name must be a string such as 'P', got {name!r} of type "
-                            f"{type(name).__name__}; for your own heights use Terrain.from_heights([...]).")
+                            f"{type(name).__name__}; for your own heights use "
+                            "Terrain.from_heights([...]).")
         key = ALIASES.get(name, name)
         if key not in PROFILES:
             known = ", ".join(list(PROFILES) + list(ALIASES))
@@ -152,9 +155,10 @@ class Terrain:
         if np.any(too_big):
             k = int(np.flatnonzero(too_big)[0])
             raise ValueError(
-                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step i={k - self.pad} is "
-                f"larger than the step length {walker.step_length:.4g} L; no pendulum can step that far "
-                f"up or down. Use height changes smaller than {validation.below(walker.step_length)} L.")
+                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step "
+                f"i={k - self.pad} is larger than the step length {walker.step_length:.4g} L; no "
+                "pendulum can step that far up or down. Use height changes smaller than "
+                f"{validation.below(walker.step_length)} L.")
         return db
 
     def deltas(self, walker: Walker | None = None) -> np.ndarray:
@@ -177,10 +181,11 @@ class Terrain:
             k = int(np.flatnonzero(bad)[0])
             limit = walker.step_length * math.sin(walker.alpha)
             raise ValueError(
-                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step i={k - self.pad} needs "
-                f"a landing angle of {delta[k]:+.6f} rad, at or beyond the walker's alpha = "
-                f"{walker.alpha:.6f} rad; the inverted pendulum cannot take it. Keep each height change "
-                f"within +-{validation.below(limit)} L (step length x sin(alpha)).")
+                f"terrain {self.name!r}: the height change of {db[k]:+.6g} L at step "
+                f"i={k - self.pad} needs a landing angle of {delta[k]:+.6f} rad, at or beyond the "
+                f"walker's alpha = {walker.alpha:.6f} rad; the inverted pendulum cannot take it. "
+                f"Keep each height change within +-{validation.below(limit)} L "
+                "(step length x sin(alpha)).")
         return delta
 
     def horizontal_step_lengths(self, walker: Walker | None = None, deltas=None) -> np.ndarray:
@@ -206,19 +211,22 @@ def _named(key: str, pad: int) -> Terrain:
 def _as_heights(heights, name) -> np.ndarray:
     """Heights as a 1-D float array; a clear error for anything else."""
     if heights is None or isinstance(heights, (str, bytes, dict)):
-        raise TypeError(f"terrain heights must be a sequence of numbers (leg lengths), one per footfall, "
-                        f"got {heights!r}; e.g. Terrain.from_heights([0.05, 0.1, 0.0]).")
+        raise TypeError(f"terrain heights must be a sequence of numbers (leg lengths), one per "
+                        f"footfall, got {heights!r}; e.g. Terrain.from_heights([0.05, 0.1, 0.0]).")
     try:
         h = np.asarray(heights, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"terrain heights must be numbers (in leg lengths), got {heights!r}.") from None
+        raise ValueError(f"terrain heights must be numbers (in leg lengths), "
+                         f"got {heights!r}.") from None
     if h.ndim != 1:
-        raise ValueError(f"terrain {name!r}: heights must be a flat (1-D) sequence, one number per footfall, "
-                         f"got an array of shape {h.shape}. Pass one terrain at a time, e.g. heights[0].")
+        raise ValueError(f"terrain {name!r}: heights must be a flat (1-D) sequence, one number "
+                         f"per footfall, got an array of shape {h.shape}. Pass one terrain at a "
+                         "time, e.g. heights[0].")
     return h
 
 
 def _too_long(name, n, pad=None) -> str:
     what = f" (pad={pad} level steps before and after)" if pad is not None else ""
-    return (f"terrain {name!r} would have {n} footfalls{what}; walklib plans at most {MAX_FOOTFALLS} "
-            "footfalls (time and memory grow with their number). Use a smaller pad (--pad) or a shorter terrain.")
+    return (f"terrain {name!r} would have {n} footfalls{what}; walklib plans at most "
+            f"{MAX_FOOTFALLS} footfalls (time and memory grow with their number). Use a smaller "
+            "pad (--pad) or a shorter terrain.")

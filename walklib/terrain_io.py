@@ -58,7 +58,8 @@ def read_heights(source) -> np.ndarray:
     >>> read_heights(io.StringIO("0.05\\nabc\\n"))
     Traceback (most recent call last):
     ...
-    ValueError: heights file <stream>, line 2: 'abc' is not a number; give one height per line, or a CSV file with a 'height' column (heights in leg lengths).
+    ValueError: heights file <stream>, line 2: 'abc' is not a number; give one height per line,
+    or a CSV file with a 'height' column (heights in leg lengths).
     """
     name = _name(source) if hasattr(source, "read") or str(source) == "-" else os.fspath(source)
     try:
@@ -92,7 +93,9 @@ def terrain_from_file(source, pad: int | None = None) -> Terrain:
 def _name(source) -> str:
     if hasattr(source, "read"):
         name = getattr(source, "name", None)
-        return Path(name).name if isinstance(name, str) and not name.startswith("<") else (name or "<stream>")
+        if isinstance(name, str) and not name.startswith("<"):
+            return Path(name).name
+        return name or "<stream>"
     return "<stdin>" if str(source) == "-" else Path(source).name
 
 
@@ -111,8 +114,8 @@ def _number(text: str, name: str, number: int) -> float:
         raise ValueError(f"heights file {name}, line {number}: {text!r} is not a number; give "
                          f"{FORMAT_HINT}.") from None
     if not math.isfinite(value):
-        raise ValueError(f"heights file {name}, line {number}: {text!r} is not a finite number; every "
-                         "height must be finite (in leg lengths).")
+        raise ValueError(f"heights file {name}, line {number}: {text!r} is not a finite number; "
+                         "every height must be finite (in leg lengths).")
     return value
 
 
@@ -136,14 +139,15 @@ def _parse(f, name: str) -> np.ndarray:
         delimiter = max(",;\t", key=text.count)
         header = [h.strip().lower() for h in next(csv.reader([text], delimiter=delimiter))]
         if "height" not in header:
-            raise ValueError(f"heights file {name}: line {number} is not a number, so it is read as a CSV "
-                             f"header, but it has no 'height' column (columns: {', '.join(header)}); give "
-                             f"{FORMAT_HINT}.")
+            raise ValueError(f"heights file {name}: line {number} is not a number, so it is read "
+                             f"as a CSV header, but it has no 'height' column (columns: "
+                             f"{', '.join(header)}); give {FORMAT_HINT}.")
         column = header.index("height")
         for number, text in rows:
             fields = next(csv.reader([text], delimiter=delimiter))
             if column >= len(fields):
-                raise ValueError(f"heights file {name}, line {number}: no value in the 'height' column.")
+                raise ValueError(f"heights file {name}, line {number}: no value in the 'height' "
+                                 "column.")
             heights.append(_number(fields[column].strip(), name, number))
             _check_count(heights, name)
         if not heights:
@@ -153,5 +157,5 @@ def _parse(f, name: str) -> np.ndarray:
 
 def _check_count(heights: list, name: str) -> None:
     if len(heights) > MAX_FOOTFALLS:
-        raise ValueError(f"heights file {name} has more than {MAX_FOOTFALLS} heights, the most walklib "
-                         "plans; split the terrain into shorter pieces.")
+        raise ValueError(f"heights file {name} has more than {MAX_FOOTFALLS} heights, the most "
+                         "walklib plans; split the terrain into shorter pieces.")

@@ -54,7 +54,7 @@ def real(value, name: str, unit: str = "") -> float:
                 hint = f"a float such as {float(value)!r}"
             except ValueError:
                 pass
-        elif isinstance(value, numbers.Real):  # Fraction, Decimal, ...: exact types walklib does not use
+        elif isinstance(value, numbers.Real):  # Fraction and other exact types
             hint = f"float(value) = {float(value)!r}"
         raise TypeError(f"{name} must be a number{unit_text}, got {value!r} of type "
                         f"{type(value).__name__}: pass {hint}.")

@@ -58,10 +58,11 @@ class Walker:
         if not self.keeps_ground_contact(self.midstance_speed, self.alpha):
             limit = self.max_midstance_speed(self.alpha)
             raise ValueError(
-                f"Walker midstance_speed {self.midstance_speed!r} sqrt(gL) is too fast to walk with "
-                f"alpha={self.alpha!r}: by the end of the stance the centripetal acceleration v**2/L would "
-                f"exceed the pull of gravity along the leg, g cos(alpha), so the walker leaves the ground "
-                f"(centripetal limit). Use a mid-stance speed below {validation.below(limit)} sqrt(gL).")
+                f"Walker midstance_speed {self.midstance_speed!r} sqrt(gL) is too fast to walk "
+                f"with alpha={self.alpha!r}: by the end of the stance the centripetal acceleration "
+                "v**2/L would exceed the pull of gravity along the leg, g cos(alpha), so the "
+                "walker leaves the ground (centripetal limit). Use a mid-stance speed below "
+                f"{validation.below(limit)} sqrt(gL).")
 
     @staticmethod
     def keeps_ground_contact(midstance_speed: float, alpha: float) -> bool:
@@ -80,7 +81,8 @@ class Walker:
         """
         if not midstance_speed < 1.0:  # v**2 > g L already at mid-stance (and no overflow below)
             return False
-        return bool(stepmap.pre_transition_speed(midstance_speed, 0.0, alpha) ** 2 < math.cos(alpha))
+        v_minus = stepmap.pre_transition_speed(midstance_speed, 0.0, alpha)
+        return bool(v_minus**2 < math.cos(alpha))
 
     @staticmethod
     def max_midstance_speed(alpha: float) -> float:
@@ -92,7 +94,7 @@ class Walker:
         0.8655
         """
         lo, hi = 0.0, 1.0
-        for _ in range(60):  # bisection on keeps_ground_contact: follows the model's own stance speeds
+        for _ in range(60):  # bisection on keeps_ground_contact: the model's own stance speeds
             mid = (lo + hi) / 2
             lo, hi = (mid, hi) if Walker.keeps_ground_contact(mid, alpha) else (lo, mid)
         return lo
@@ -130,15 +132,16 @@ class Walker:
         stride_speed = speed / math.sqrt(gravity * leg_length)
         step_time = 2 * math.sin(alpha) / stride_speed
         if step_time > 1400:  # sinh would overflow; no one walks a step in 1400 sqrt(L/g)
-            raise ValueError(f"{speed} m/s is too slow to walk with a {leg_length} m leg: a step would take "
-                             f"{step_time:.4g} sqrt(L/g). Use a speed of at least 0.001 m/s.")
+            raise ValueError(f"{speed} m/s is too slow to walk with a {leg_length} m leg: a step "
+                             f"would take {step_time:.4g} sqrt(L/g). Use a speed of at least "
+                             "0.001 m/s.")
         midstance_speed = alpha / math.sinh(step_time / 2)
         if not cls.keeps_ground_contact(midstance_speed, alpha):
             raise ValueError(
-                f"{speed} m/s is too fast to walk with a {leg_length} m leg and alpha={alpha:.4g}: it needs a "
-                f"mid-stance speed of {midstance_speed:.4g} sqrt(gL), above the centripetal limit "
-                f"{validation.below(cls.max_midstance_speed(alpha))} at which the walker leaves the ground. "
-                "Use a lower speed (or a longer step).")
+                f"{speed} m/s is too fast to walk with a {leg_length} m leg and alpha={alpha:.4g}: "
+                f"it needs a mid-stance speed of {midstance_speed:.4g} sqrt(gL), above the "
+                f"centripetal limit {validation.below(cls.max_midstance_speed(alpha))} at which "
+                "the walker leaves the ground. Use a lower speed (or a longer step).")
         return cls(alpha=alpha, midstance_speed=midstance_speed)
 
     # --- the nominal gait -------------------------------------------------
@@ -201,12 +204,14 @@ def as_walker(walker) -> Walker:
     >>> as_walker("x")
     Traceback (most recent call last):
     ...
-    TypeError: walker must be a walklib.Walker (or None for the paper's walker), got 'x' of type str: make one with Walker(alpha=0.41, midstance_speed=0.44) or Walker.from_si(speed_m_per_s).
+    TypeError: walker must be a walklib.Walker (or None for the paper's walker), got 'x' of type
+    str: make one with Walker(alpha=0.41, midstance_speed=0.44) or Walker.from_si(speed_m_per_s).
     """
     if walker is None:
         return Walker()
     if not isinstance(walker, Walker):
-        raise TypeError(f"walker must be a walklib.Walker (or None for the paper's walker), got {walker!r} of "
-                        f"type {type(walker).__name__}: make one with Walker(alpha={ALPHA}, "
-                        f"midstance_speed={MIDSTANCE_SPEED}) or Walker.from_si(speed_m_per_s).")
+        raise TypeError(f"walker must be a walklib.Walker (or None for the paper's walker), got "
+                        f"{walker!r} of type {type(walker).__name__}: make one with "
+                        f"Walker(alpha={ALPHA}, midstance_speed={MIDSTANCE_SPEED}) or "
+                        "Walker.from_si(speed_m_per_s).")
     return walker
