@@ -15,6 +15,7 @@ import pandas as pd
 
 from . import stepmap, validation
 from .solvercache import CASADI_LOCK
+from .terrain import MAX_FOOTFALLS
 from .walker import Walker, as_walker
 
 
@@ -58,7 +59,7 @@ def persistence(walker: Walker | None = None, n_steps: int = 10, perturbation: f
     True
     """
     walker = as_walker(walker)
-    n_steps = validation.whole(n_steps, "n_steps", minimum=1)
+    n_steps = validation.whole(n_steps, "n_steps", minimum=1, maximum=MAX_FOOTFALLS)
     perturbation = validation.real(perturbation, "perturbation", "sqrt(gL)")
     if not (0 < perturbation < walker.midstance_speed):
         raise ValueError(f"perturbation must be between 0 and the mid-stance speed, got {perturbation!r}.")

@@ -33,12 +33,16 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import os
 import threading
 from collections import OrderedDict
 from typing import Callable, NamedTuple
 
 #: The one lock held around every CasADi operation in walklib (re-entrant).
 CASADI_LOCK = threading.RLock()
+if hasattr(os, "register_at_fork") and hasattr(CASADI_LOCK, "_at_fork_reinit"):
+    # A process forked while another thread solved (multiprocessing) starts with the lock free.
+    os.register_at_fork(after_in_child=CASADI_LOCK._at_fork_reinit)
 
 #: Most solvers kept (a horizon sweep of all the paper's terrains uses about 60 shapes).
 MAX_SOLVERS = 64
@@ -69,6 +73,15 @@ class SolverCache:
 
     All methods hold :data:`CASADI_LOCK`, so entries are built, used and dropped by one
     thread at a time.
+
+    Examples
+    --------
+    >>> cache = SolverCache(max_solvers=8, max_steps=1000)
+    >>> first = cache.get("shape", 40, lambda: ["a solver"])
+    >>> cache.get("shape", 40, lambda: ["another"]) is first     # built once, then reused
+    True
+    >>> cache.info()
+    CacheInfo(hits=1, misses=1, maxsize=8, currsize=1, steps=40, max_steps=1000)
     """
 
     def __init__(self, max_solvers: int = MAX_SOLVERS, max_steps: int = MAX_STEPS):
@@ -138,6 +151,11 @@ _TRIM = _malloc_trim()
 
 
 def release_memory() -> None:
-    """Return freed heap memory to the operating system, where the C library can (glibc)."""
+    """Return freed heap memory to the operating system, where the C library can (glibc).
+
+    Examples
+    --------
+    >>> release_memory()  # after dropping solvers; a no-op where the C library cannot
+    """
     if _TRIM is not None:
         _TRIM(0)

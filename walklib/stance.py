@@ -43,7 +43,8 @@ def stance_trajectory(plan, samples_per_step: int = 25) -> pd.DataFrame:
     if not isinstance(plan, Plan):
         raise TypeError(f"stance_trajectory needs a walklib.Plan, got {type(plan).__name__}: "
                         "pass the result of walklib.plan(...).")
-    samples_per_step = validation.whole(samples_per_step, "samples_per_step", minimum=2)
+    samples_per_step = validation.whole(samples_per_step, "samples_per_step", minimum=2,
+                                        maximum=100_000)
     w, steps = plan.walker, plan.steps
     lengths = plan.terrain.horizontal_step_lengths(w)
     rows, t0, foot_x, foot_y, v = [], 0.0, 0.0, 0.0, w.midstance_speed
