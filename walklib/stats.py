@@ -95,7 +95,7 @@ def _pearson(x, y) -> Correlation:
     return Correlation(float(r.statistic), (float(ci.low), float(ci.high)), float(r.pvalue), len(x))
 
 
-def model_human_correlation(terrain: str, model=None) -> Correlation:
+def model_human_correlation(terrain: str, model=None, subjects=None) -> Correlation:
     """Correlation of the human speed fluctuations with the model's (paper Results 3, Fig. 7).
 
     Each subject's speed trajectory is de-meaned; all subjects are stacked and
@@ -108,6 +108,9 @@ def model_human_correlation(terrain: str, model=None) -> Correlation:
     model : array_like, optional
         Model speeds per footfall (any unit: correlation ignores scale); default
         :func:`model_speeds` of the full-horizon minimum-work plan.
+    subjects : sequence of int, optional
+        Subject numbers (1-based, as in the data files) to include; default all. One subject
+        gives the correlation of that subject's own trajectory with the model (n = steps).
 
     Returns
     -------
@@ -119,8 +122,17 @@ def model_human_correlation(terrain: str, model=None) -> Correlation:
     >>> c = model_human_correlation("C1")
     >>> round(c.rho, 2), c.n
     (0.35, 308)
+    >>> model_human_correlation("U", subjects=[3]).n    # one subject's 13 steps
+    13
     """
     speeds, _ = human_matrix(terrain)
+    if subjects is not None:
+        count = speeds.shape[1]
+        picked = [int(s) for s in subjects]
+        if not picked or any(not 1 <= s <= count for s in picked):
+            raise ValueError(f"subjects must be numbers 1 to {count} for terrain {terrain}, "
+                             f"got {list(subjects)!r}.")
+        speeds = speeds[:, [s - 1 for s in picked]]
     model = model_speeds(terrain) if model is None else np.asarray(model, float)
     if len(model) != len(speeds):
         raise ValueError(f"model has {len(model)} steps, the human data of {terrain} {len(speeds)}.")

@@ -1,0 +1,23 @@
+"""Interactive explorers of the model and the data (ipywidgets + matplotlib).
+
+Each explorer is an ``ipywidgets.VBox`` to display in Jupyter (or in the Voilà app, ``make app``),
+with the same contract (see :mod:`walklib.widgets._base`): ``controls`` (name -> widget),
+``plan`` (the latest :class:`walklib.Plan`) and ``figure`` (the live matplotlib figure). Setting
+a control's ``.value`` re-plans and redraws before it returns.
+
+- :class:`TerrainExplorer`: edit a terrain, choose a strategy and a gait (``terrain_explorer``);
+- :class:`HorizonExplorer`: the paper's Fig. 4 with a horizon slider (``horizon_explorer``);
+- :class:`DataExplorer`: the human data against the model, terrain by terrain (``data_explorer``).
+
+Examples
+--------
+>>> from walklib.widgets import TerrainExplorer
+>>> explorer = TerrainExplorer("U")
+>>> sorted(explorer.controls)[:4]
+['height_0', 'heights', 'horizon', 'speed']
+"""
+from .data_explorer import DataExplorer
+from .horizon_explorer import HorizonExplorer
+from .terrain_explorer import TerrainExplorer
+
+__all__ = ["TerrainExplorer", "HorizonExplorer", "DataExplorer"]
