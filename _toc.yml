@@ -13,6 +13,10 @@ parts:
     chapters:
       - file: book/human_data
       - file: book/model_vs_human
+  - caption: Beyond the paper
+    numbered: true
+    chapters:
+      - file: book/playground
   - caption: Back matter
     chapters:
       - file: book/references

@@ -116,8 +116,39 @@ def test_math_is_typeset_from_the_built_site(build_dir, doc):
         pytest.skip("npm is absent: the build falls back to MathJax from the CDN, by design")
     src = scripts[0]
     assert "://" not in src, f"{doc} loads MathJax from the network ({src}), not from the site"
-    local = (build_dir / "html" / Path(doc).parent / src).resolve()
+    local = (build_dir / "html" / Path(doc).parent / src.split("?")[0]).resolve()  # no ?v=hash
     assert local.is_file(), f"{doc}: MathJax at {src} is missing from the built site"
+
+
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
+
+
+@pytest.mark.parametrize("doc", NOTEBOOKS)
+def test_widgets_show_their_executed_state_from_the_built_site(build_dir, doc):
+    """A page with widgets carries their state (saved at execution) and loads the widget manager
+    from the site, so that the static page shows them offline (issue 9)."""
+    soup = page(build_dir, doc)
+    views = soup.find_all("script", type=WIDGET_VIEW)
+    if not views:
+        return
+    import json
+    states = soup.find_all("script", type=WIDGET_STATE)
+    assert len(states) == 1, f"{doc} shows {len(views)} widgets but has no widget state"
+    models = json.loads(states[0].string)["state"]
+    for view in views:
+        model = json.loads(view.string)["model_id"]
+        assert model in models, f"{doc}: the state of widget {model} was not saved"
+    scripts = [s["src"] for s in soup.find_all("script", src=True)]
+    manager = [s for s in scripts if "html-manager" in s or "embed-amd" in s]
+    require = [s for s in scripts if "require" in s.rsplit("/", 1)[-1]]
+    assert manager and require, f"{doc}: widgets, but no widget manager or RequireJS is loaded"
+    if shutil.which("npm") is None:
+        pytest.skip("npm is absent: the build falls back to the widget manager from the CDN")
+    for src in manager + require:
+        assert "://" not in src, f"{doc} loads {src} from the network, not from the site"
+        local = (build_dir / "html" / Path(doc).parent / src.split("?")[0]).resolve()
+        assert local.is_file(), f"{doc}: {src} is missing from the built site"
 
 
 def test_references_page_lists_the_paper_and_chapters_link_to_it(build_dir):

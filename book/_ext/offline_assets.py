@@ -1,11 +1,14 @@
 """Sphinx extension of the book: JavaScript served from the built site, and buttons from one setting.
 
-1. **Offline JavaScript.** MathJax (and any other package listed in :data:`ASSETS`) is fetched
-   from the npm registry with ``npm pack`` at build time, unpacked into ``_build/.assets/`` (never
-   committed) and copied into the built site under ``vendor/`` (not ``_static/``: Jupyter Book
-   adds every ``.js`` file under ``_static`` as a script tag). ``mathjax_path`` then points at
-   the local copy, so equations are typeset without a network. Where ``npm`` is absent or the
-   registry cannot be reached, the build says so in one line and keeps the CDN.
+1. **Offline JavaScript.** MathJax, the Jupyter widgets' HTML manager and RequireJS (the
+   packages listed in :data:`ASSETS`) are fetched from the npm registry with ``npm pack`` at
+   build time, unpacked into ``_build/.assets/`` (never committed) and copied into the built
+   site under ``vendor/`` (not ``_static/``: Jupyter Book adds every ``.js`` file under
+   ``_static`` as a script tag). ``mathjax_path`` then points at
+   the local copy, so equations are typeset without a network, and ``nb_ipywidgets_js`` at the
+   local widget manager, so the executed state of the widgets shows on a page read offline.
+   Where ``npm`` is absent or the registry cannot be reached, the build says so in one line per
+   package and keeps the CDN.
 2. **Launch buttons from one setting.** ``repository.url`` in ``_config.yml`` is the one value a
    publisher changes. Empty (a local build), the book shows no launch or repository buttons and no
    link pretends to be real; set, the Binder and Colab launch buttons and the repository and
@@ -40,10 +43,17 @@ class Asset:
     entry: str      # the script pages load, relative to ``folder``
 
 
-#: Pinned packages. MathJax 3 is the version Sphinx 7 loads from the CDN by default.
+#: Pinned packages. MathJax 3 is the version Sphinx 7 loads from the CDN by default. The
+#: widget manager is the release of ipywidgets 8.1.9 (same @jupyter-widgets/base 6.0.12 and
+#: controls 5.0.13 as its jupyterlab-manager 5.0.16); RequireJS loads its AMD bundle.
 ASSETS = {
     "mathjax": Asset("mathjax", "mathjax@3.2.2", "es5", "tex-mml-chtml.js"),
+    "requirejs": Asset("requirejs", "requirejs@2.3.8", "", "require.js"),
+    "html-manager": Asset("html-manager", "@jupyter-widgets/html-manager@1.0.15", "dist",
+                          "embed-amd.js"),
 }
+#: Not copied into the site: source maps, and RequireJS's optimizer.
+SKIP = shutil.ignore_patterns("*.map", "bin")
 
 LAUNCH_BUTTONS = {"binderhub_url": "https://mybinder.org",
                   "colab_url": "https://colab.research.google.com",
@@ -97,9 +107,19 @@ def _prepare_assets(app, config) -> None:
         folder = fetch(asset, _cache_dir(app))
         if folder is not None:
             app.walklib_assets[asset.name] = folder
+    # Relative paths are joined to "_static/" by Sphinx; step out of it into vendor/.
     if "mathjax" in app.walklib_assets:
-        # Relative paths are joined to "_static/" by Sphinx; step out of it into vendor/.
-        config.mathjax_path = f"../{VENDOR}/mathjax/{ASSETS['mathjax'].entry}"
+        config.mathjax_path = _local("mathjax")
+    if {"requirejs", "html-manager"} <= set(app.walklib_assets):
+        # Pages with widgets (myst-nb writes their state at execution) render them from here.
+        # Without the CDN attribute, only the bundled core widgets can be shown, which is all
+        # walklib uses; any other module would be asked of the default CDN (and blocked offline).
+        config.nb_ipywidgets_js = {_local("requirejs"): {}, _local("html-manager"): {}}
+
+
+def _local(name: str) -> str:
+    """The ``_static``-relative path of an asset's entry script in the built site."""
+    return f"../{VENDOR}/{name}/{ASSETS[name].entry}"
 
 
 def _configure_buttons(app, config) -> None:
@@ -115,7 +135,7 @@ def _copy_assets(app, exception) -> None:
     if exception is not None or app.builder.format != "html":
         return
     for name, folder in getattr(app, "walklib_assets", {}).items():
-        shutil.copytree(folder, Path(app.outdir) / VENDOR / name, dirs_exist_ok=True)
+        shutil.copytree(folder, Path(app.outdir) / VENDOR / name, dirs_exist_ok=True, ignore=SKIP)
 
 
 def setup(app):

@@ -1,0 +1,193 @@
+"""Benchmark: how long one change of an explorer's control takes, until plan and figure are new.
+
+For each explorer of :mod:`walklib.widgets` and each of its controls, the script sets the
+control's ``.value`` from Python (what a browser's change does in the kernel, minus the network)
+to a cycle of values, R times, and times each assignment: it returns only when the plan is made,
+the figure redrawn and the PNG in the widget replaced. It reports min, median and max (ms) and
+how many changes needed a full redraw of the figure (the others redraw only the changed lines
+over a saved background).
+
+Side by side, in the same process, a **baseline** does what a straightforward explorer would:
+for every change, plan, draw a new figure with the same ``walklib.plotting`` functions and
+``savefig`` it to PNG (constrained layout, no blitting).
+
+The explorers' requirement (issue 9): every change <= 100 ms.
+
+Run from the project root::
+
+    .venv/bin/python benchmarks/bench_widgets.py            # R = 15 changes per control
+    .venv/bin/python benchmarks/bench_widgets.py --quick    # R = 5
+    .venv/bin/python benchmarks/bench_widgets.py --json out.json
+"""
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the other benchmarks
+
+import argparse
+import io
+import itertools
+import json
+import platform
+import statistics
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import casadi  # noqa: E402
+import ipywidgets  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import walklib  # noqa: E402
+from walklib import Walker, plan  # noqa: E402
+from walklib.datasets import human_matrix  # noqa: E402
+from walklib.plotting.comparison import plot_model_vs_human  # noqa: E402
+from walklib.plotting.explorers import plot_horizon_explorer, plot_plan_panels  # noqa: E402
+from walklib.widgets import DataExplorer, HorizonExplorer, TerrainExplorer  # noqa: E402
+from walklib.widgets._base import DPI  # noqa: E402
+
+LIMIT_MS = 100.0
+
+
+def timed(fn) -> float:
+    start = time.perf_counter()
+    fn()
+    return 1e3 * (time.perf_counter() - start)
+
+
+def stats(times) -> dict:
+    return {"min": min(times), "median": statistics.median(times), "max": max(times), "n": len(times)}
+
+
+# --- baselines: re-plan, draw a new figure, savefig -----------------------------------------------
+def _png(fig) -> bytes:
+    out = io.BytesIO()
+    fig.savefig(out, format="png", dpi=DPI)
+    plt.close(fig)
+    return out.getvalue()
+
+
+def baseline_terrain(explorer: TerrainExplorer) -> bytes:
+    c = explorer.controls
+    strategy = c["strategy"].value
+    p = plan(explorer.terrain(), Walker.from_si(c["speed"].value, 1.0, c["step_length"].value),
+             strategy=strategy, horizon=c["horizon"].value if strategy == "horizon" else None)
+    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(7.2, 6.6), constrained_layout=True)
+    plot_plan_panels(p, axes)
+    return _png(fig)
+
+
+def baseline_horizon(explorer: HorizonExplorer) -> bytes:
+    fig, axes = plt.subplots(2, 2, figsize=(8.4, 6.2), constrained_layout=True)
+    plot_horizon_explorer(explorer.table, explorer.plans, explorer.controls["horizon"].value, axes)
+    return _png(fig)
+
+
+def baseline_data(explorer: DataExplorer) -> bytes:
+    terrain = explorer.controls["terrain"].value
+    model = plan(terrain).steps.stride_speed.to_numpy()
+    walklib.stats.model_human_correlation(terrain, model)
+    speeds, i = human_matrix(terrain)
+    fig, axes = plt.subplots(2, 1, figsize=(6.4, 5.2), constrained_layout=True)
+    plot_model_vs_human(model, speeds, i, axes=axes)
+    return _png(fig)
+
+
+# --- the cases ------------------------------------------------------------------------------------
+def cases():
+    """(explorer name, control, explorer factory, values to cycle through, baseline)."""
+    te = lambda: TerrainExplorer("P")  # noqa: E731
+    te_h = lambda: TerrainExplorer("P", strategy="horizon")  # noqa: E731
+    heights = [f"0.05, {h:.3f}, 0.05, 0" for h in np.linspace(0.06, 0.14, 5)]
+    return [
+        ("TerrainExplorer", "strategy", te, ["reactive", "tight", "horizon", "min-work"],
+         baseline_terrain),
+        ("TerrainExplorer", "horizon", te_h, [4, 6, 8, 10, 12, 16], baseline_terrain),
+        ("TerrainExplorer", "speed", te, [1.3, 1.4, 1.5, 1.6, 1.7], baseline_terrain),
+        ("TerrainExplorer", "step_length", te, [0.7, 0.75, 0.8, 0.85], baseline_terrain),
+        ("TerrainExplorer", "height_4 (+/- 5 mm)", te, [0.23, 0.235, 0.23, 0.225], baseline_terrain),
+        ("TerrainExplorer", "terrain (preset)", te, ["U", "C1", "D&UD", "P"], baseline_terrain),
+        ("TerrainExplorer", "heights (text)", te, heights, baseline_terrain),
+        ("TerrainExplorer", "strategy none (error shown)", te, ["none", "min-work"], baseline_terrain),
+        ("HorizonExplorer", "horizon", lambda: HorizonExplorer("P"), list(range(2, 22)),
+         baseline_horizon),
+        ("DataExplorer", "terrain", lambda: DataExplorer(), ["D", "P", "C1", "U"], baseline_data),
+        ("DataExplorer", "subject", lambda: DataExplorer("C2"), [1, 5, "all", 9], baseline_data),
+    ]
+
+
+def run(repeats: int) -> list[dict]:
+    rows = []
+    for name, control, make, values, baseline in cases():
+        start = time.perf_counter()
+        explorer = make()
+        build = 1e3 * (time.perf_counter() - start)
+        key = control.split(" ")[0]
+        widget = explorer.controls[key]
+        draws_before = explorer.image.full_draws
+        times, errors = [], 0
+        for value in itertools.islice(itertools.cycle(values), repeats):
+            times.append(timed(lambda: setattr(widget, "value", value)))
+            errors += bool(explorer.message.value)
+        full_draws = explorer.image.full_draws - draws_before
+        base = [timed(lambda: baseline(explorer)) for _ in range(max(3, repeats // 3))]
+        rows.append({"explorer": name, "control": control, "construct_ms": build, **stats(times),
+                     "full_draws": full_draws, "errors_shown": errors,
+                     "baseline_median": statistics.median(base), "baseline_min": min(base)})
+    return rows
+
+
+def machine() -> str:
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
+                if line.startswith("model name")), platform.processor()) if os.path.exists(
+        "/proc/cpuinfo") else platform.processor()
+    return (f"Machine: {os.cpu_count()} CPUs ({cpu}), Python {platform.python_version()}, "
+            f"matplotlib {matplotlib.__version__}, ipywidgets {ipywidgets.__version__}, "
+            f"CasADi {casadi.__version__}, walklib {walklib.__version__}; 1-min load average at "
+            f"start {load:.2f} (other processes share the CPUs)")
+
+
+def markdown(rows, repeats) -> str:
+    lines = [machine(), "",
+             f"Each control set R = {repeats} times (cycling through its values); times in ms from "
+             "the assignment to its return (plan made, figure redrawn, PNG in the widget). "
+             f"Limit: {LIMIT_MS:.0f} ms. Baseline: re-plan and savefig a new figure per change.", "",
+             "| explorer | control | min | median | max | <= 100 ms | full redraws | errors shown "
+             "| baseline median | baseline min | made in |",
+             "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        ok = "yes" if r["max"] <= LIMIT_MS else ("median" if r["median"] <= LIMIT_MS else "no")
+        lines.append(f"| {r['explorer']} | {r['control']} | {r['min']:.1f} | {r['median']:.1f} | "
+                     f"{r['max']:.1f} | {ok} | {r['full_draws']}/{r['n']} | {r['errors_shown']} | "
+                     f"{r['baseline_median']:.1f} | {r['baseline_min']:.1f} | "
+                     f"{r['construct_ms']:.0f} |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="R = 5 changes per control")
+    parser.add_argument("--repeats", type=int, default=None, help="changes per control (default 15)")
+    parser.add_argument("--json", metavar="PATH", help="also write all numbers as JSON")
+    args = parser.parse_args(argv)
+    repeats = args.repeats or (5 if args.quick else 15)
+    if not os.environ.get("WALKLIB_DATA_DIR"):
+        print("WALKLIB_DATA_DIR is not set: DataExplorer needs the data (make bench sets it).",
+              file=sys.stderr)
+    rows = run(repeats)
+    text = markdown(rows, repeats)
+    print(text)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"rows": rows, "markdown": text}, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
