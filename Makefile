@@ -1,6 +1,9 @@
 # The two commands (see README.md):
 #   make book   sets up .venv and builds the book into _build/html (every notebook executed)
 #   make test   sets up .venv and runs the unit tests plus nbval on every notebook
+# and:
+#   make app            serves the Playground chapter as a web app (Voila) on 127.0.0.1:$(APP_PORT)
+#   make browser-check  builds the book, then checks it and the app in chromium (browser_check/)
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -17,8 +20,10 @@ endif
 export MPLBACKEND ?= Agg
 # Where the book is built (_build/ under it); the built-HTML test builds into a temporary folder.
 BOOK_OUT ?= .
+# Port of `make app` (on 127.0.0.1 only).
+APP_PORT ?= 8866
 
-.PHONY: book test bench clean
+.PHONY: book test bench clean app browser-check
 
 $(STAMP): requirements.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -36,6 +41,16 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_plan.py
 	$(BIN)/python benchmarks/bench_sweep.py
+	$(BIN)/python benchmarks/bench_widgets.py
+
+# Voila reads app/voila.py (cells tagged "app" only, Lab extensions, template) and finds the
+# template under app/voila/templates through JUPYTER_PATH. No browser is opened.
+app: $(STAMP)
+	JUPYTER_PATH=$(CURDIR)/app $(BIN)/voila book/playground.ipynb \
+	    --Voila.config_file_paths=$(CURDIR)/app --port=$(APP_PORT)
+
+browser-check: book
+	$(BIN)/python -m pytest -p no:xdist browser_check
 
 clean:
 	rm -rf _build $(VENV)

@@ -4,7 +4,7 @@ author: The Walking on Uneven Terrain project, after O. Darici and A. D. Kuo (PN
 copyright: "2026, The Walking on Uneven Terrain project (code MIT; data CC BY 4.0, O. Darici and A. D. Kuo)"
 only_build_toc_files: true
 exclude_patterns: [_build, .venv, .pytest_cache, .hypothesis, "**.ipynb_checkpoints", README.md,
-                   benchmarks, tests, walklib, .ci, assignments, "book/_ext"]
+                   benchmarks, tests, walklib, .ci, assignments, "book/_ext", app, browser_check]
 
 execute:
   # Every notebook runs at every build; an error in any cell fails the build.
@@ -33,6 +33,7 @@ sphinx:
     - sphinx_exercise
   local_extensions:
     offline_assets: book/_ext
+    clean_console: book/_ext
   config:
     suppress_warnings: ["mystnb.unknown_mime_type"]
     nb_execution_show_tb: true

@@ -25,6 +25,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from myst_nb.core.config import ipywidgets_js_factory
 from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
@@ -54,6 +55,8 @@ ASSETS = {
 }
 #: Not copied into the site: source maps, and RequireJS's optimizer.
 SKIP = shutil.ignore_patterns("*.map", "bin")
+#: Our script that sets the widget manager up (its fonts, MathJax 3), copied to ``vendor/``.
+WIDGETS_SETUP = Path(__file__).with_name("widgets_setup.js")
 
 LAUNCH_BUTTONS = {"binderhub_url": "https://mybinder.org",
                   "colab_url": "https://colab.research.google.com",
@@ -110,11 +113,18 @@ def _prepare_assets(app, config) -> None:
     # Relative paths are joined to "_static/" by Sphinx; step out of it into vendor/.
     if "mathjax" in app.walklib_assets:
         config.mathjax_path = _local("mathjax")
+    # Pages with widgets (myst-nb writes their state at execution) render them with these
+    # scripts, in order: RequireJS, our set-up (widgets_setup.js), the HTML manager.
+    setup = f"../{VENDOR}/{WIDGETS_SETUP.name}"
     if {"requirejs", "html-manager"} <= set(app.walklib_assets):
-        # Pages with widgets (myst-nb writes their state at execution) render them from here.
         # Without the CDN attribute, only the bundled core widgets can be shown, which is all
         # walklib uses; any other module would be asked of the default CDN (and blocked offline).
-        config.nb_ipywidgets_js = {_local("requirejs"): {}, _local("html-manager"): {}}
+        config.nb_ipywidgets_js = {_local("requirejs"): {},
+                                   setup: {"data-html-manager": "html-manager/"},
+                                   _local("html-manager"): {}}
+    else:
+        (require, require_options), (manager, manager_options) = ipywidgets_js_factory().items()
+        config.nb_ipywidgets_js = {require: require_options, setup: {}, manager: manager_options}
 
 
 def _local(name: str) -> str:
@@ -136,6 +146,7 @@ def _copy_assets(app, exception) -> None:
         return
     for name, folder in getattr(app, "walklib_assets", {}).items():
         shutil.copytree(folder, Path(app.outdir) / VENDOR / name, dirs_exist_ok=True, ignore=SKIP)
+    shutil.copy2(WIDGETS_SETUP, Path(app.outdir) / VENDOR / WIDGETS_SETUP.name)
 
 
 def setup(app):

@@ -1,0 +1,62 @@
+"""Helpers of the browser checks: where things are, a tab that records what it did, screenshots."""
+from __future__ import annotations
+
+import os
+import re
+import socket
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BUILD = Path(os.environ.get("WALKLIB_BOOK_HTML", ROOT / "_build")).resolve()
+SCREENSHOTS = ROOT / "_build" / "screenshots"
+CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--disable-component-update", "--no-first-run"]
+#: Where a page may send requests: this machine only.
+LOCAL = re.compile(r"^(https?://127\.0\.0\.1(:\d+)?/|file:|data:|blob:|about:)")
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@dataclass
+class Tab:
+    """A browser page with what it logged and which requests it tried to send off the machine."""
+
+    page: object
+    console_errors: list = field(default_factory=list)
+    page_errors: list = field(default_factory=list)
+    blocked: list = field(default_factory=list)
+    failed: list = field(default_factory=list)
+
+
+def open_tab(browser, width: int = 1100, height: int = 900) -> tuple[object, Tab]:
+    """A new context and page that aborts (and records) every request off this machine and
+    records console errors, page errors and failed responses. Returns (context, tab)."""
+    context = browser.new_context(viewport={"width": width, "height": height})
+    tab = Tab(page=context.new_page())
+
+    def route(r):
+        if LOCAL.match(r.request.url):
+            r.continue_()
+        else:
+            tab.blocked.append(r.request.url)
+            r.abort()
+
+    context.route("**/*", route)
+    tab.page.on("console", lambda m: m.type == "error" and tab.console_errors.append(
+        f"{m.text} ({m.location.get('url', '')})"))
+    tab.page.on("pageerror", lambda e: tab.page_errors.append(str(e)))
+    tab.page.on("response", lambda r: r.status >= 400 and tab.failed.append(f"{r.status} {r.url}"))
+    return context, tab
+
+
+def screenshot(tab: Tab, name: str) -> Path:
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    path = SCREENSHOTS / f"{name.replace('/', '__')}.png"
+    tab.page.screenshot(path=str(path), full_page=True)
+    return path
