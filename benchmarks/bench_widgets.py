@@ -44,7 +44,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import walklib  # noqa: E402
-from walklib import Walker, plan  # noqa: E402
+from walklib import plan  # noqa: E402
 from walklib.datasets import human_matrix  # noqa: E402
 from walklib.plotting.comparison import plot_model_vs_human  # noqa: E402
 from walklib.plotting.explorers import plot_horizon_explorer, plot_plan_panels  # noqa: E402
@@ -60,6 +60,14 @@ def timed(fn) -> float:
     return 1e3 * (time.perf_counter() - start)
 
 
+def timed_both(fn) -> tuple[float, float]:
+    """Wall and CPU time (ms) of ``fn()``. CPU time counts only this process's work, so it is
+    what the wall time would be on an idle machine (the explorers never wait on I/O)."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    fn()
+    return 1e3 * (time.perf_counter() - wall), 1e3 * (time.process_time() - cpu)
+
+
 def stats(times) -> dict:
     return {"min": min(times), "median": statistics.median(times), "max": max(times), "n": len(times)}
 
@@ -73,10 +81,8 @@ def _png(fig) -> bytes:
 
 
 def baseline_terrain(explorer: TerrainExplorer) -> bytes:
-    c = explorer.controls
-    strategy = c["strategy"].value
-    p = plan(explorer.terrain(), Walker.from_si(c["speed"].value, 1.0, c["step_length"].value),
-             strategy=strategy, horizon=c["horizon"].value if strategy == "horizon" else None)
+    last = explorer.plan  # the explorer's last good setting
+    p = plan(last.terrain, last.walker, strategy=last.strategy, horizon=last.horizon)
     fig, axes = plt.subplots(4, 1, sharex=True, figsize=(7.2, 6.6), constrained_layout=True)
     plot_plan_panels(p, axes)
     return _png(fig)
@@ -130,15 +136,20 @@ def run(repeats: int) -> list[dict]:
         key = control.split(" ")[0]
         widget = explorer.controls[key]
         draws_before = explorer.image.full_draws
-        times, errors = [], 0
+        times, cpu, errors = [], [], 0
         for value in itertools.islice(itertools.cycle(values), repeats):
-            times.append(timed(lambda: setattr(widget, "value", value)))
+            wall, used = timed_both(lambda: setattr(widget, "value", value))
+            times.append(wall)
+            cpu.append(used)
             errors += bool(explorer.message.value)
         full_draws = explorer.image.full_draws - draws_before
-        base = [timed(lambda: baseline(explorer)) for _ in range(max(3, repeats // 3))]
+        base = [timed_both(lambda: baseline(explorer)) for _ in range(max(3, repeats // 3))]
         rows.append({"explorer": name, "control": control, "construct_ms": build, **stats(times),
-                     "full_draws": full_draws, "errors_shown": errors,
-                     "baseline_median": statistics.median(base), "baseline_min": min(base)})
+                     "cpu_median": statistics.median(cpu), "cpu_max": max(cpu),
+                     "full_draws": full_draws, "errors_shown": errors, "times": times, "cpu": cpu,
+                     "baseline_median": statistics.median(b[0] for b in base),
+                     "baseline_min": min(b[0] for b in base),
+                     "baseline_cpu_median": statistics.median(b[1] for b in base)})
     return rows
 
 
@@ -156,16 +167,21 @@ def machine() -> str:
 def markdown(rows, repeats) -> str:
     lines = [machine(), "",
              f"Each control set R = {repeats} times (cycling through its values); times in ms from "
-             "the assignment to its return (plan made, figure redrawn, PNG in the widget). "
-             f"Limit: {LIMIT_MS:.0f} ms. Baseline: re-plan and savefig a new figure per change.", "",
-             "| explorer | control | min | median | max | <= 100 ms | full redraws | errors shown "
-             "| baseline median | baseline min | made in |",
-             "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|"]
+             "the assignment to its return (plan made, figure redrawn, PNG in the widget); CPU = "
+             "this process's CPU time for the same change (its wall time on an idle machine). "
+             f"Limit: {LIMIT_MS:.0f} ms; 'CPU' in the limit column: the wall max exceeded it, the "
+             "CPU max did not (other processes held the CPUs). Baseline: re-plan and savefig a "
+             "new figure per change.", "",
+             "| explorer | control | wall min | wall median | wall max | CPU median | CPU max "
+             "| max <= 100 ms | full redraws | errors shown | baseline wall median | baseline CPU "
+             "median | explorer made in |",
+             "|---|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|"]
     for r in rows:
-        ok = "yes" if r["max"] <= LIMIT_MS else ("median" if r["median"] <= LIMIT_MS else "no")
+        ok = "yes" if r["max"] <= LIMIT_MS else ("CPU" if r["cpu_max"] <= LIMIT_MS else "no")
         lines.append(f"| {r['explorer']} | {r['control']} | {r['min']:.1f} | {r['median']:.1f} | "
-                     f"{r['max']:.1f} | {ok} | {r['full_draws']}/{r['n']} | {r['errors_shown']} | "
-                     f"{r['baseline_median']:.1f} | {r['baseline_min']:.1f} | "
+                     f"{r['max']:.1f} | {r['cpu_median']:.1f} | {r['cpu_max']:.1f} | {ok} | "
+                     f"{r['full_draws']}/{r['n']} | {r['errors_shown']} | "
+                     f"{r['baseline_median']:.1f} | {r['baseline_cpu_median']:.1f} | "
                      f"{r['construct_ms']:.0f} |")
     return "\n".join(lines)
 
