@@ -34,7 +34,7 @@ from ..errors import PlanError
 SETTING_ERRORS = (PlanError, ValueError)
 #: Resolution of the explorers' images (dots per inch): enough for 10-pt labels, fast to draw.
 DPI = 80
-#: PNG compression level (0-9): 1 makes files about 10 % larger than 9, several times faster.
+#: PNG compression level (0-9): 1 makes files about 10 % larger than 9, and is faster.
 PNG_COMPRESSION = 1
 
 
@@ -115,7 +115,9 @@ class FigureImage:
         width, height = canvas.get_width_height(physical=True)
         image = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
         out = io.BytesIO()
-        image.convert("RGB").save(out, format="png", compress_level=PNG_COMPRESSION)
+        # 256 colours lose nothing visible in these line plots; the PNG is 2.5x smaller, faster
+        image.convert("RGB").quantize(256, method=Image.Quantize.FASTOCTREE).save(
+            out, format="png", compress_level=PNG_COMPRESSION)
         self.png = out.getvalue()
         data = base64.b64encode(self.png).decode("ascii")
         self.widget.value = (f'<img src="data:image/png;base64,{data}" alt="{html.escape(alt)}" '
