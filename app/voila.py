@@ -7,6 +7,8 @@ c = get_config()  # noqa: F821  (provided by traitlets when it loads this file)
 # Only on this machine, and no browser opened: the command prints the address to open.
 c.Voila.ip = "127.0.0.1"
 c.Voila.open_browser = False
+# A busy port is an error (not a silent move to another port): choose one with APP_PORT=...
+c.Voila.port_retries = 0
 
 # Run and show only the cells tagged "app" (no MyST narrative, no exercises).
 c.VoilaConfiguration.prelaunch_hook = prelaunch_hook

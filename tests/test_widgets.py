@@ -140,6 +140,16 @@ def test_heights_text_and_sliders():
     assert parse_heights(explorer.controls["heights"].value) == [0.05, 0.12, 0.05, 0.0]
 
 
+def test_sliders_are_reused_and_surplus_ones_closed():
+    explorer = TerrainExplorer("C1")                      # 16 uneven footfalls
+    first, last = explorer.controls["height_0"], explorer.controls["height_15"]
+    explorer.controls["terrain"].value = "UD"              # 2
+    assert explorer.controls["height_0"] is first
+    assert last.comm is None and "height_15" not in explorer.controls   # closed, not leaked
+    assert len(explorer._sliders.children) == 2
+    assert [explorer.controls[f"height_{k}"].value for k in range(2)] == [0.075, 0.0]
+
+
 def test_custom_terrain_keeps_its_name_and_padding():
     hill = Terrain.from_heights([0.03, 0.06, 0.03, 0.0], pad=3, name="hill")
     explorer = TerrainExplorer(hill, strategy="reactive")

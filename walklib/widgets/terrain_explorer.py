@@ -196,17 +196,24 @@ class TerrainExplorer(Explorer):
         return Walker.from_si(self.controls["speed"].value, LEG_LENGTH, self.controls["step_length"].value)
 
     def _build_sliders(self, heights) -> None:
-        for name in [n for n in self.controls if n.startswith("height_")]:
-            self.controls.pop(name).unobserve(self._slider_moved, names="value")
-        sliders = []
-        for k, h in enumerate(heights):
+        """One vertical slider per uneven footfall: reuse the ones there are, close the rest."""
+        sliders = list(self._sliders.children)
+        for slider in sliders[len(heights):]:
+            self.controls.pop(slider.description.replace("i=", "height_"))
+            slider.unobserve(self._slider_moved, names="value")
+            slider.close()
+        sliders = sliders[:len(heights)]
+        for k in range(len(sliders), len(heights)):
             slider = widgets.FloatSlider(
-                value=float(np.clip(h, *HEIGHT_LIMITS)), min=HEIGHT_LIMITS[0], max=HEIGHT_LIMITS[1],
-                step=HEIGHT_STEP, orientation="vertical", description=f"i={k}", readout_format=".3f",
-                continuous_update=False, layout=widgets.Layout(height="150px", width="58px"))
+                min=HEIGHT_LIMITS[0], max=HEIGHT_LIMITS[1], step=HEIGHT_STEP, orientation="vertical",
+                description=f"i={k}", readout_format=".3f", continuous_update=False,
+                layout=widgets.Layout(height="150px", width="58px"))
             slider.observe(self._slider_moved, names="value")
             self.controls[f"height_{k}"] = slider
             sliders.append(slider)
+        with self.holding():
+            for slider, h in zip(sliders, heights):
+                slider.value = float(np.clip(h, *HEIGHT_LIMITS))
         self._sliders.children = sliders
 
     def _set_heights(self, heights, preset=None) -> None:
@@ -215,11 +222,7 @@ class TerrainExplorer(Explorer):
             self._heights, self._preset = list(heights), preset
             self.controls["terrain"].value = preset or CUSTOM
             self.controls["heights"].value = format_heights(heights)
-            if len(heights) == len(self._sliders.children):
-                for k, h in enumerate(heights):
-                    self.controls[f"height_{k}"].value = float(np.clip(h, *HEIGHT_LIMITS))
-            else:
-                self._build_sliders(heights)
+            self._build_sliders(heights)
             n = len(heights) + 2 * (PAD if preset else self._pad)
             horizon = self.controls["horizon"]
             horizon.max = max(n, 1)
