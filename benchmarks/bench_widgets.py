@@ -26,6 +26,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the other benchmarks
 
 import argparse
+import gc
 import io
 import itertools
 import json
@@ -127,26 +128,36 @@ def cases():
     ]
 
 
+def _full_collections() -> int:
+    return gc.get_stats()[2]["collections"]
+
+
 def run(repeats: int) -> list[dict]:
     rows = []
     for name, control, make, values, baseline in cases():
+        ipywidgets.Widget.close_all()   # each case starts as a fresh session would
+        gc.collect()
         start = time.perf_counter()
         explorer = make()
         build = 1e3 * (time.perf_counter() - start)
         key = control.split(" ")[0]
         widget = explorer.controls[key]
         draws_before = explorer.image.full_draws
-        times, cpu, errors = [], [], 0
+        times, cpu, errors, pauses = [], [], 0, []
         for value in itertools.islice(itertools.cycle(values), repeats):
+            collections = _full_collections()
             wall, used = timed_both(lambda: setattr(widget, "value", value))
             times.append(wall)
             cpu.append(used)
             errors += bool(explorer.message.value)
+            if _full_collections() > collections:   # Python's full garbage collection ran
+                pauses.append(round(wall, 1))
         full_draws = explorer.image.full_draws - draws_before
         base = [timed_both(lambda: baseline(explorer)) for _ in range(max(3, repeats // 3))]
         rows.append({"explorer": name, "control": control, "construct_ms": build, **stats(times),
                      "cpu_median": statistics.median(cpu), "cpu_max": max(cpu),
                      "full_draws": full_draws, "errors_shown": errors, "times": times, "cpu": cpu,
+                     "gc_pauses": pauses,
                      "baseline_median": statistics.median(b[0] for b in base),
                      "baseline_min": min(b[0] for b in base),
                      "baseline_cpu_median": statistics.median(b[1] for b in base)})
@@ -174,15 +185,15 @@ def markdown(rows, repeats) -> str:
              "new figure per change.", "",
              "| explorer | control | wall min | wall median | wall max | CPU median | CPU max "
              "| max <= 100 ms | full redraws | errors shown | baseline wall median | baseline CPU "
-             "median | explorer made in |",
-             "|---|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|"]
+             "median | explorer made in | changes with a full GC (ms) |",
+             "|---|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|"]
     for r in rows:
         ok = "yes" if r["max"] <= LIMIT_MS else ("CPU" if r["cpu_max"] <= LIMIT_MS else "no")
         lines.append(f"| {r['explorer']} | {r['control']} | {r['min']:.1f} | {r['median']:.1f} | "
                      f"{r['max']:.1f} | {r['cpu_median']:.1f} | {r['cpu_max']:.1f} | {ok} | "
                      f"{r['full_draws']}/{r['n']} | {r['errors_shown']} | "
                      f"{r['baseline_median']:.1f} | {r['baseline_cpu_median']:.1f} | "
-                     f"{r['construct_ms']:.0f} |")
+                     f"{r['construct_ms']:.0f} | {', '.join(map(str, r['gc_pauses'])) or '-'} |")
     return "\n".join(lines)
 
 

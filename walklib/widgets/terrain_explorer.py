@@ -266,14 +266,16 @@ class TerrainExplorer(Explorer):
 
     # --- planning and drawing -------------------------------------------------------
     def _warm_up(self) -> None:
-        """Plan the terrain once with every strategy and horizon, so that the solvers of its
-        window shapes are built now (10-30 ms each) and not at the reader's first change."""
+        """Plan the terrain once with every strategy and horizon, and every preset with the
+        minimum-work strategy, so that the solvers of their window shapes are built now (10-30
+        ms each, once per process) and not at the reader's first change."""
         terrain, walker = self.terrain(), self.walker()
-        settings = [(s, None) for s in STRATEGIES if s != "horizon"]
-        settings += [("horizon", m) for m in range(1, len(terrain) + 1)]
-        for strategy, horizon in settings:
+        settings = [(terrain, s, None) for s in STRATEGIES if s != "horizon"]
+        settings += [(terrain, "horizon", m) for m in range(1, len(terrain) + 1)]
+        settings += [(Terrain.named(name), "min-work", None) for name in PRESETS]
+        for where, strategy, horizon in settings:
             try:
-                plan(terrain, walker, strategy=strategy, horizon=horizon)
+                plan(where, walker, strategy=strategy, horizon=horizon)
             except SETTING_ERRORS:
                 pass
 
