@@ -70,7 +70,8 @@ def timed_both(fn) -> tuple[float, float]:
 
 
 def stats(times) -> dict:
-    return {"min": min(times), "median": statistics.median(times), "max": max(times), "n": len(times)}
+    return {"min": min(times), "median": statistics.median(times), "max": max(times),
+            "n": len(times)}
 
 
 # --- baselines: re-plan, draw a new figure, savefig -----------------------------------------------
@@ -117,10 +118,12 @@ def cases():
         ("TerrainExplorer", "horizon", te_h, [4, 6, 8, 10, 12, 16], baseline_terrain),
         ("TerrainExplorer", "speed", te, [1.3, 1.4, 1.5, 1.6, 1.7], baseline_terrain),
         ("TerrainExplorer", "step_length", te, [0.7, 0.75, 0.8, 0.85], baseline_terrain),
-        ("TerrainExplorer", "height_4 (+/- 5 mm)", te, [0.23, 0.235, 0.23, 0.225], baseline_terrain),
+        ("TerrainExplorer", "height_4 (+/- 5 mm)", te, [0.23, 0.235, 0.23, 0.225],
+         baseline_terrain),
         ("TerrainExplorer", "terrain (preset)", te, ["U", "C1", "D&UD", "P"], baseline_terrain),
         ("TerrainExplorer", "heights (text)", te, heights, baseline_terrain),
-        ("TerrainExplorer", "strategy none (error shown)", te, ["none", "min-work"], baseline_terrain),
+        ("TerrainExplorer", "strategy none (error shown)", te, ["none", "min-work"],
+         baseline_terrain),
         ("HorizonExplorer", "horizon", lambda: HorizonExplorer("P"), list(range(2, 22)),
          baseline_horizon),
         ("DataExplorer", "terrain", lambda: DataExplorer(), ["D", "P", "C1", "U"], baseline_data),
@@ -200,7 +203,8 @@ def markdown(rows, repeats) -> str:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="R = 5 changes per control")
-    parser.add_argument("--repeats", type=int, default=None, help="changes per control (default 15)")
+    parser.add_argument("--repeats", type=int, default=None,
+                        help="changes per control (default 15)")
     parser.add_argument("--json", metavar="PATH", help="also write all numbers as JSON")
     args = parser.parse_args(argv)
     repeats = args.repeats or (5 if args.quick else 15)

@@ -30,15 +30,18 @@ CHANGE_TIMEOUT_MS = 20_000
 @pytest.fixture(scope="module")
 def app_url():
     port = free_port()
-    log = open(ROOT / "_build" / "app.log", "w") if (ROOT / "_build").is_dir() else subprocess.DEVNULL
-    process = subprocess.Popen(["make", "--no-print-directory", "app", f"APP_PORT={port}"], cwd=ROOT,
-                               stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    (ROOT / "_build").mkdir(exist_ok=True)
+    log = open(ROOT / "_build" / "app.log", "w")
+    process = subprocess.Popen(["make", "--no-print-directory", "app", f"APP_PORT={port}"],
+                               cwd=ROOT, stdout=log, stderr=subprocess.STDOUT,
+                               start_new_session=True)
     url = f"http://127.0.0.1:{port}/"
     try:
         deadline = time.monotonic() + START_TIMEOUT_S
         while True:
             if process.poll() is not None:
-                pytest.fail(f"`make app` exited with status {process.returncode} (see _build/app.log)")
+                pytest.fail(f"`make app` exited with status {process.returncode} "
+                            "(see _build/app.log)")
             try:
                 with urllib.request.urlopen(url + "voila/static/", timeout=2):
                     break
@@ -55,8 +58,7 @@ def app_url():
             process.wait(timeout=20)
         except subprocess.TimeoutExpired:
             os.killpg(process.pid, signal.SIGKILL)
-        if log is not subprocess.DEVNULL:
-            log.close()
+        log.close()
 
 
 def summary_numbers(p) -> tuple[str, str]:
@@ -97,7 +99,8 @@ def wait_for_new_summary(page, old: str) -> None:
 def test_the_app_shows_three_explorers_and_no_code(app):
     page = app.page
     assert page.locator(".walklib-explorer").count() == 3
-    assert page.locator(".jp-CodeCell .jp-InputArea, .jp-CodeMirrorEditor").filter(visible=True).count() == 0
+    code = page.locator(".jp-CodeCell .jp-InputArea, .jp-CodeMirrorEditor").filter(visible=True)
+    assert code.count() == 0, "the app shows code"
     text = page.locator("body").inner_text()
     assert "Walking on uneven terrain: the playground" in text
     assert not re.search(r"\{(cite|glue|numref|ref)[^}]*\}`|```\{", text), "raw MyST in the app"

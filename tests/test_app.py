@@ -39,7 +39,8 @@ def test_the_app_is_the_tagged_cells_in_order(served):
 def test_the_app_shows_no_myst_markup(served):
     for cell in served.cells:
         if cell.cell_type == "markdown":
-            assert not MYST.search(cell.source), f"raw MyST would show in the app: {cell.source[:80]!r}"
+            assert not MYST.search(cell.source), (
+                f"raw MyST would show in the app: {cell.source[:80]!r}")
 
 
 def test_the_app_cells_run_on_their_own(served, data_dir):

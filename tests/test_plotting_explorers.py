@@ -8,8 +8,9 @@ import pytest  # noqa: E402
 
 from walklib import Walker, plan  # noqa: E402
 from walklib.plotting import TERRAIN_COLORS  # noqa: E402
-from walklib.plotting.explorers import (PLAN_COLUMNS, SWEEP_SPEED, line, plot_horizon_explorer,  # noqa: E402
-                                        plot_plan_panels, update_plan_panels, update_horizon_explorer)
+from walklib.plotting.explorers import (PLAN_COLUMNS, SWEEP_SPEED, line,  # noqa: E402
+                                        plot_horizon_explorer, plot_plan_panels,
+                                        update_horizon_explorer, update_plan_panels)
 from walklib.sweep import horizon_sweep  # noqa: E402
 
 

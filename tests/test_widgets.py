@@ -42,7 +42,8 @@ def assert_figure_shows(explorer: TerrainExplorer, p):
         np.testing.assert_array_equal(drawn.get_xdata(), p.steps.i)
         np.testing.assert_array_equal(drawn.get_ydata(), p.steps[column])
         low, high = ax.get_ylim()
-        assert low <= p.steps[column].min() and p.steps[column].max() <= high, f"{column} off the axes"
+        assert low <= p.steps[column].min() and p.steps[column].max() <= high, (
+            f"{column} off the axes")
 
 
 def si_walker(explorer) -> Walker:
@@ -100,8 +101,10 @@ def test_gait_controls(terrain_explorer, name, value):
     terrain_explorer.controls["strategy"].value = "min-work"
     terrain_explorer.controls[name].value = value
     walker = si_walker(terrain_explorer)
-    assert getattr(walker, "step_length" if name == "step_length" else "stride_speed") == pytest.approx(
-        value if name == "step_length" else units.from_si_speed(value))
+    if name == "step_length":
+        assert walker.step_length == pytest.approx(value)
+    else:
+        assert walker.stride_speed == pytest.approx(units.from_si_speed(value))
     expected = plan("U", walker)
     assert_same_plan(terrain_explorer.plan, expected)
     assert_figure_shows(terrain_explorer, expected)
@@ -226,7 +229,8 @@ def test_horizon_explorer(horizon_explorer, m):
     a, b, c, d = horizon_explorer.figure.axes[:4]
     np.testing.assert_array_equal(line(a, "chosen").get_ydata(), expected.steps[SWEEP_SPEED])
     np.testing.assert_array_equal(line(b, "chosen").get_ydata(), expected.steps.pushoff_work)
-    assert line(c, "chosen").get_ydata()[0] == pytest.approx(expected.total_work / len(expected.steps))
+    per_step = expected.total_work / len(expected.steps)
+    assert line(c, "chosen").get_ydata()[0] == pytest.approx(per_step)
     rho = np.corrcoef(expected.steps.stride_speed, full.steps.stride_speed)[0, 1]
     assert line(d, "chosen").get_ydata()[0] == pytest.approx(rho)
     assert f"ρ = {rho:.3f}" in horizon_explorer.summary.value

@@ -89,8 +89,8 @@ def plot_plan_panels(plan, axes=None):
     axes[0].set_xlabel("")
     plot_plan(plan, PLAN_COLUMNS, axes=axes[1:], gid="plan", color=plan_color(plan))
     for ax, column in zip(axes[1:], PLAN_COLUMNS):
-        ax.axhline(_nominal(plan, column), color="0.5", linestyle="--", linewidth=0.9, gid="nominal",
-                   label="nominal")
+        ax.axhline(_nominal(plan, column), color="0.5", linestyle="--", linewidth=0.9,
+                   gid="nominal", label="nominal")
     _rescale(axes)
     return axes
 

@@ -90,7 +90,7 @@ class FigureImage:
                       ax.get_xlabel(), ax.get_ylabel()) for ax in self.figure.axes)
 
     def show(self, alt: str, artists=()) -> None:
-        """Draw the figure (or only the changed ``artists``) and show it with text alternative ``alt``."""
+        """Draw the figure (or only the changed ``artists``); show it with the text ``alt``."""
         canvas = self.figure.canvas
         key = self._layout_key()
         if not (artists and self._background is not None and key == self._key):
@@ -174,7 +174,8 @@ class Explorer(widgets.VBox):
 
     def show_error(self, error: Exception) -> None:
         """Show ``error``'s message (never a traceback) and say that the last good plot is kept."""
-        kept = " The figure still shows the last setting that worked." if self.plan is not None else ""
+        kept = (" The figure still shows the last setting that worked."
+                if self.plan is not None else "")
         self.message.value = (f'<div style="color: #a40000;"><b>Cannot plan this setting:</b> '
                               f"{html.escape(str(error))}{kept}</div>")
 

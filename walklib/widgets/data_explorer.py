@@ -1,4 +1,4 @@
-"""DataExplorer: the human speeds on each terrain against the model's prediction, subject by subject.
+"""DataExplorer: the human speeds on each terrain against the model's prediction, by subject.
 
 Data: O. Darici and A. D. Kuo, kuo-lab/uneventerrainexperiment (PNAS 2023, Dataset S2), CC BY 4.0.
 """
@@ -39,7 +39,8 @@ def summary_text(terrain: str, subject, correlation) -> str:
     --------
     >>> from walklib.stats import Correlation
     >>> print(summary_text("U", "all", Correlation(0.5312, (0.41, 0.63), 1.5e-12, 156)))
-    U, all subjects: model-human correlation <b>ρ = 0.531</b> (95 % CI 0.410 to 0.630), P = 1.5e-12, n = 156 (steps × subjects).
+    U, all subjects: model-human correlation <b>ρ = 0.531</b> (95 % CI 0.410 to 0.630),
+    P = 1.5e-12, n = 156 (steps × subjects).
     """
     who = "all subjects" if subject == ALL else f"subject {subject}"
     low, high = correlation.ci95

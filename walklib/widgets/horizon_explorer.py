@@ -18,15 +18,17 @@ def summary_text(table, plans, m: int) -> str:
     >>> from walklib.sweep import horizon_sweep
     >>> table, plans = horizon_sweep("P", horizons=[8], return_plans=True, progress=False)
     >>> print(summary_text(table, plans, 8))  # doctest: +ELLIPSIS
-    Horizon <b>m = 8</b> on P: work per step <b>0.0363</b> MgL, +0.16 % above the full horizon's 0.0363 MgL; ... <b>ρ = 0.961</b>.
+    Horizon <b>m = 8</b> on P: work per step <b>0.0363</b> MgL, +0.16 % above the full
+    horizon's 0.0363 MgL; ... <b>ρ = 0.961</b>.
     """
     row = table.loc[table.horizon == m].iloc[0]
     full = plans["full"]
     per_step = full.total_work / len(full.steps)
     n = len(full.steps)
     note = f" (m &ge; {n} = N steps is the full horizon)" if m >= n else ""
-    return (f"Horizon <b>m = {m}</b> on {full.terrain_name}: work per step <b>{row.work_per_step:.4f}</b> "
-            f"MgL, {100 * (row.work_per_step / per_step - 1):+.2f} % above the full horizon's "
+    return (f"Horizon <b>m = {m}</b> on {full.terrain_name}: work per step "
+            f"<b>{row.work_per_step:.4f}</b> MgL, {100 * (row.work_per_step / per_step - 1):+.2f} "
+            "% above the full horizon's "
             f"{per_step:.4f} MgL; correlation of its speeds with the full horizon "
             f"<b>ρ = {row.corr_full:.3f}</b>{note}.")
 
@@ -69,7 +71,8 @@ class HorizonExplorer(Explorer):
         self.table, self.plans = horizon_sweep(terrain, range(2, last + 1), return_plans=True,
                                                progress=False)
         self._observe("horizon", widgets.IntSlider(
-            value=min(max(check_horizon(horizon), 2), last), min=2, max=last, continuous_update=False,
+            value=min(max(check_horizon(horizon), 2), last), min=2, max=last,
+            continuous_update=False,
             description="horizon m (steps)", style={"description_width": "initial"},
             layout=widgets.Layout(width="60%")))
         m = self.controls["horizon"].value

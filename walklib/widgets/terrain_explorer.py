@@ -10,7 +10,7 @@ import numpy as np
 from .. import units
 from ..plan import STRATEGIES, plan
 from ..plotting.explorers import line, plot_plan_panels, update_plan_panels
-from ..terrain import PAD, PROFILES, Terrain
+from ..terrain import PAD, Terrain
 from ..walker import Walker
 from ._base import SETTING_ERRORS, Explorer, new_figure
 
@@ -40,7 +40,8 @@ def parse_heights(text: str) -> list[float]:
     >>> parse_heights("0.05, up")
     Traceback (most recent call last):
     ...
-    ValueError: could not read 'up' as a height: give the heights in leg lengths (metres for a 1 m leg), separated by commas, e.g. 0.05, 0.1, 0.
+    ValueError: could not read 'up' as a height: give the heights in leg lengths (metres for a
+    1 m leg), separated by commas, e.g. 0.05, 0.1, 0.
     """
     entries = text.replace(",", " ").split()
     if not entries:
@@ -52,8 +53,9 @@ def parse_heights(text: str) -> list[float]:
         except ValueError:
             value = math.nan
         if not math.isfinite(value):
-            raise ValueError(f"could not read {entry!r} as a height: give the heights in leg lengths "
-                             "(metres for a 1 m leg), separated by commas, e.g. 0.05, 0.1, 0.")
+            raise ValueError(f"could not read {entry!r} as a height: give the heights in leg "
+                             "lengths (metres for a 1 m leg), separated by commas, e.g. "
+                             "0.05, 0.1, 0.")
         heights.append(value)
     return heights
 
@@ -87,12 +89,14 @@ def summary_text(p) -> str:
     --------
     >>> from walklib import plan
     >>> print(summary_text(plan("U")))  # doctest: +ELLIPSIS
-    <b>U</b>, min-work: push-off work <b>0.4876</b> MgL over 13 steps, nominal 0.4441 MgL: <b>+9.80 %</b>...
+    <b>U</b>, min-work: push-off work <b>0.4876</b> MgL over 13 steps, nominal 0.4441 MgL:
+    <b>+9.80 %</b>...
     """
     name = p.strategy if p.horizon is None else f"{p.strategy} (m = {p.horizon})"
     late = units.to_si_time(p.total_time - p.nominal_time, LEG_LENGTH)
-    return (f"<b>{html.escape(p.terrain_name)}</b>, {name}: push-off work <b>{p.total_work:.4f}</b> MgL "
-            f"over {len(p.steps)} steps, nominal {p.nominal_work:.4f} MgL: "
+    return (f"<b>{html.escape(p.terrain_name)}</b>, {name}: push-off work "
+            f"<b>{p.total_work:.4f}</b> MgL over {len(p.steps)} steps, nominal "
+            f"{p.nominal_work:.4f} MgL: "
             f"<b>{p.work_change_percent:+.2f} %</b>. Time {p.total_time:.3f} √(L/g) against "
             f"{p.nominal_time:.3f} nominal ({late:+.3f} s for a 1 m leg).")
 
@@ -136,28 +140,31 @@ class TerrainExplorer(Explorer):
         super().__init__(new_figure(7.2, 6.6))
         nominal = Walker()
         first = self._terrain_from(terrain)
-        self._pad, self._custom_name = first.pad, first.name if first.name not in PRESETS else CUSTOM
+        self._pad = first.pad
+        self._custom_name = first.name if first.name not in PRESETS else CUSTOM
         self._preset = first.name if first.name in PRESETS and first.pad == PAD else None
         heights = uneven_heights(first)
         wide = {"description_width": "initial"}
-        self._observe("terrain", widgets.Dropdown(options=[*PRESETS, CUSTOM], value=self._preset or CUSTOM,
+        self._observe("terrain", widgets.Dropdown(options=[*PRESETS, CUSTOM],
+                                                  value=self._preset or CUSTOM,
                                                   description="terrain", style=wide))
-        self._observe("heights", widgets.Text(value=format_heights(heights), continuous_update=False,
+        self._observe("heights", widgets.Text(value=format_heights(heights),
+                                              continuous_update=False,
                                               description="heights (L)", style=wide,
                                               layout=widgets.Layout(width="98%")))
         self._observe("strategy", widgets.Dropdown(options=list(STRATEGIES), value=strategy,
                                                    description="strategy", style=wide))
-        self._observe("horizon", widgets.IntSlider(value=min(horizon, len(first)), min=1, max=len(first),
-                                                   description="horizon m", continuous_update=False,
-                                                   disabled=strategy != "horizon", style=wide))
+        self._observe("horizon", widgets.IntSlider(
+            value=min(horizon, len(first)), min=1, max=len(first), description="horizon m",
+            continuous_update=False, disabled=strategy != "horizon", style=wide))
         self._observe("speed", widgets.FloatSlider(
             value=units.to_si_speed(nominal.stride_speed, LEG_LENGTH), min=SPEED_LIMITS[0],
             max=SPEED_LIMITS[1], step=0.01, readout_format=".2f", continuous_update=False,
             description="speed (m/s)", style=wide))
         self._observe("step_length", widgets.FloatSlider(
-            value=nominal.step_length * LEG_LENGTH, min=STEP_LENGTH_LIMITS[0], max=STEP_LENGTH_LIMITS[1],
-            step=0.01, readout_format=".2f", continuous_update=False, description="step length (m)",
-            style=wide))
+            value=nominal.step_length * LEG_LENGTH, min=STEP_LENGTH_LIMITS[0],
+            max=STEP_LENGTH_LIMITS[1], step=0.01, readout_format=".2f", continuous_update=False,
+            description="step length (m)", style=wide))
         self.controls["strategy"].observe(self._strategy_changed, names="value")
         self.controls["terrain"].observe(self._preset_chosen, names="value")
         self.controls["heights"].observe(self._heights_typed, names="value")
@@ -193,7 +200,8 @@ class TerrainExplorer(Explorer):
 
     def walker(self) -> Walker:
         """The walker of the ``speed`` and ``step_length`` controls (SI, 1 m leg)."""
-        return Walker.from_si(self.controls["speed"].value, LEG_LENGTH, self.controls["step_length"].value)
+        c = self.controls
+        return Walker.from_si(c["speed"].value, LEG_LENGTH, c["step_length"].value)
 
     def _build_sliders(self, heights) -> None:
         """One vertical slider per uneven footfall: reuse the ones there are, close the rest."""
@@ -205,8 +213,9 @@ class TerrainExplorer(Explorer):
         sliders = sliders[:len(heights)]
         for k in range(len(sliders), len(heights)):
             slider = widgets.FloatSlider(
-                min=HEIGHT_LIMITS[0], max=HEIGHT_LIMITS[1], step=HEIGHT_STEP, orientation="vertical",
-                description=f"i={k}", readout_format=".3f", continuous_update=False,
+                min=HEIGHT_LIMITS[0], max=HEIGHT_LIMITS[1], step=HEIGHT_STEP,
+                orientation="vertical", description=f"i={k}", readout_format=".3f",
+                continuous_update=False,
                 layout=widgets.Layout(height="150px", width="58px"))
             slider.observe(self._slider_moved, names="value")
             self.controls[f"height_{k}"] = slider
@@ -260,7 +269,8 @@ class TerrainExplorer(Explorer):
 
     def _changed(self, change=None) -> None:
         # terrain and heights have their own callbacks (which re-plan once)
-        if change is not None and change["owner"] in (self.controls["terrain"], self.controls["heights"]):
+        own = (self.controls["terrain"], self.controls["heights"])
+        if change is not None and change["owner"] in own:
             return
         super()._changed(change)
 
@@ -293,6 +303,7 @@ class TerrainExplorer(Explorer):
             line(ax, gid) for ax in self._axes[1:] for gid in ("nominal", "plan")]
         self.image.show(f"Terrain {p.terrain_name} walked with the {p.strategy} strategy: footfall "
                         f"heights, then stride speed, push-off work and time gain at each step i, "
-                        f"with the nominal gait dashed; work {p.work_change_percent:+.1f} % vs nominal.",
+                        f"with the nominal gait dashed; work {p.work_change_percent:+.1f} % "
+                        "vs nominal.",
                         changing)
         self.summary.value = summary_text(p) + " Dashed lines: the nominal gait."
