@@ -89,6 +89,7 @@ def test_html_has_one_image_per_frame_alt_text_and_no_left_over_figure():
     assert page.count("data:image/png;base64") == len(movie.frames)
     assert '<img alt="A stick walker steps up onto a step" id="_anim_img' in page
     assert not plt.fignum_exists(movie.figure.number)
+    assert "://" not in page.split("<script")[0], "the animation must not load anything from the web"
     with pytest.raises(ValueError, match="alt text should describe the animation"):
         WalkerAnimation(plan("U", strategy="none"), dt=2.0).to_html(alt="walker")
     with pytest.raises(ValueError, match="dt must be a positive time"):

@@ -22,6 +22,7 @@ True
 from __future__ import annotations
 
 import html
+import re
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -233,7 +234,9 @@ class WalkerAnimation:
     def to_html(self, alt: str) -> str:
         """The animation as HTML/JS (``FuncAnimation.to_jshtml``) with ``alt`` on its image.
 
-        Closes the figure, so that a notebook does not also show it as a still image.
+        Closes the figure, so that a notebook does not also show it as a still image. The style
+        sheet link to Font Awesome on a CDN that matplotlib adds is dropped: the page must not
+        reach the network, and the book's theme already serves Font Awesome for the buttons.
         """
         from matplotlib.animation import FuncAnimation
         if len(alt.split()) < 4:
@@ -244,4 +247,5 @@ class WalkerAnimation:
             page = anim.to_jshtml(default_mode="loop")
         finally:
             plt.close(self.figure)
+        page = re.sub(r'<link rel="stylesheet"[^>]*font-awesome[^>]*>\s*', "", page)
         return page.replace("<img id=", f'<img alt="{html.escape(alt)}" id=')
