@@ -153,7 +153,7 @@ def build(window: Window, method: str = "sqpmethod", mapped: bool | None = None)
     if mapped is None:
         mapped = _is_mapped(window, method)
     return CACHE.get((window, method, bool(mapped)), window.n,
-                     lambda: _build_solver(window, method, bool(mapped)))
+                     lambda: new_solver(window, method, mapped))
 
 
 build.cache_info = CACHE.info
@@ -285,7 +285,19 @@ def _is_mapped(window: Window, method: str) -> bool:
     return method == "ipopt" and window.n > SQP_MAX_STEPS
 
 
-def _build_solver(window: Window, method: str, mapped: bool):
+def new_solver(window: Window, method: str = "sqpmethod", mapped: bool | None = None):
+    """A freshly built solver of a window shape, bypassing the cache of :func:`build`.
+
+    For timing a build, or for a solver of one's own; :func:`build` returns the cached one.
+
+    Examples
+    --------
+    >>> new_solver(Window(4)) is not new_solver(Window(4))
+    True
+    """
+    if method not in SOLVES:
+        raise ValueError(f"unknown method {method!r}: use 'sqpmethod' or 'ipopt'.")
+    mapped = _is_mapped(window, method) if mapped is None else bool(mapped)
     with CASADI_LOCK:
         options = (_SQP_OPTIONS if method == "sqpmethod" else
                    _IPOPT_MAPPED_OPTIONS if mapped else _IPOPT_OPTIONS)
