@@ -1,11 +1,14 @@
 format: jb-book
 root: book/intro
+# Final order of the course (issue 7). Chapters are added here as they are written.
 parts:
   - caption: The model
     numbered: true
     chapters:
       - file: book/step_to_step
+      - file: book/uneven_steps
       - file: book/optimal_plans
+      - file: book/seven_terrains
       - file: book/finite_horizons
   - caption: The human data
     numbered: true
@@ -16,6 +19,7 @@ parts:
     numbered: true
     chapters:
       - file: book/beyond_the_paper
+      - file: book/playground
   - caption: Back matter
     chapters:
       - file: book/references

@@ -71,7 +71,7 @@ def bench(name: str, repeats: int) -> dict:
     nlp.build.cache_clear()
     for model, walker in MODELS.items():
         t0 = time.perf_counter()
-        nlp.build(nlp.Window(n), "sqpmethod", walker.model)
+        nlp.build(nlp.Window(n), "sqpmethod", model=walker.model)
         result[model]["build"] = time.perf_counter() - t0
         result[model]["work"] = walklib.plan(terrain, walker).total_work   # warm-up, and a check
     for _ in range(repeats):

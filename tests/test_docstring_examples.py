@@ -4,6 +4,7 @@ import importlib
 import pkgutil
 import sys
 
+import matplotlib.pyplot as plt
 import pytest
 
 import walklib
@@ -23,4 +24,5 @@ def _close_figures():
 def test_examples(name):
     module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    plt.close("all")  # plotting examples leave their figures open
     assert result.failed == 0, f"{result.failed} docstring example(s) failed in {name}"

@@ -165,3 +165,24 @@ def test_random_terrains_exact_pendulum(h):
         assert mw.total_work <= plan(t, EXACT, strategy="reactive").total_work + 1e-9
     except PlanError as e:
         assert e.status == "fell back"
+
+
+def test_the_centripetal_limit_uses_the_exact_stance_speeds():
+    """The foot leaves the ground where v-**2 reaches cos(alpha) at the transition; the exact
+    pendulum gains v-**2 = v**2 + 2 (1 - cos alpha) (less than the linear alpha**2), so its limit
+    is sqrt(3 cos alpha - 2), a little faster than the linear sqrt(cos alpha - alpha**2)."""
+    for alpha in (0.2, 0.41, 0.6):
+        exact = Walker.max_midstance_speed(alpha, "nonlinear")
+        assert exact == pytest.approx(np.sqrt(3 * np.cos(alpha) - 2), abs=1e-12)
+        assert exact > Walker.max_midstance_speed(alpha)
+    Walker(midstance_speed=0.866, pendulum="nonlinear")       # between the two limits at 0.41
+    with pytest.raises(ValueError, match="leaves the ground"):
+        Walker(midstance_speed=0.866)
+    with pytest.raises(ValueError, match=r"centripetal limit 0\.8668 at which"):
+        Walker.from_si(3.0, 1.0, pendulum="nonlinear")
+
+
+def test_from_si_too_slow_for_the_exact_step_time_is_one_clear_error():
+    Walker.from_si(0.03, pendulum="nonlinear")       # the slowest walk the message promises
+    with pytest.raises(ValueError, match=r"0\.02 m/s is too slow to walk with the exact pendulum"):
+        Walker.from_si(0.02, pendulum="nonlinear")

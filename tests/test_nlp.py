@@ -55,6 +55,96 @@ def test_other_models_evaluate_finite_everywhere_inside_the_bounds(model):
         # a start speed for which the first step exists (nlp.solve refuses any other)
         low = steplength.speed_range(w.step_length * np.sin(delta[0]), w.alpha, w.midstance_speed,
                                      w.step_length_exponent)[0]
-        params = nlp.parameters(window, delta, w, rng.uniform(max(low, 0.05), 1.0), 0.44, rng.uniform(0, 50))
+        params = nlp.parameters(delta, w, rng.uniform(max(low, 0.05), 1.0), 0.44, rng.uniform(0, 50))
         for value in f(point, params):
             assert np.all(np.isfinite(np.asarray(value.full() if hasattr(value, "full") else value)))
+
+
+@pytest.mark.parametrize("n", [7, 32, 45])  # one short chunk; two whole chunks; two and a remainder
+@pytest.mark.parametrize("window", ["work", "timing", "free end"])
+def test_mapped_formulation_solves_the_same_problem(monkeypatch, n, window):
+    """Long windows use IPOPT on chunks of steps mapped over the window; on windows short enough for
+    both, it finds the optimum the SQP on one expression graph finds."""
+    window = {"work": nlp.Window(n), "timing": nlp.Window(n, objective="timing", total_time=False),
+              "free end": nlp.Window(n, end_speed=False)}[window]
+    delta = np.random.default_rng(n).uniform(-0.1, 0.1, n)
+    args = (window, delta, W, W.midstance_speed, W.midstance_speed, n * W.step_time)
+    short = nlp.solve(*args)
+    monkeypatch.setattr(nlp, "SQP_MAX_STEPS", 4)
+    assert nlp.methods(n) == ("ipopt",)
+    mapped = nlp.solve(*args)
+    assert nlp.build(window, "ipopt").name().endswith("_mapped")
+    np.testing.assert_allclose(mapped.x, short.x, atol=2e-6)
+
+
+@pytest.mark.parametrize("strategy", ["min-work", "reactive", "tight"])
+def test_long_terrains_meet_their_constraints(strategy):
+    """600 footfalls: past SQP_MAX_STEPS, so IPOPT on the mapped formulation, re-checked by plan()."""
+    from walklib import Terrain, plan
+    heights = np.cumsum(np.random.default_rng(6).choice([-1, 0, 1], 588)) * 0.025
+    p = plan(Terrain.from_heights(np.clip(heights, -0.3, 0.3)), strategy=strategy)
+    assert len(p.steps) > nlp.SQP_MAX_STEPS
+    assert p.steps.midstance_speed.iloc[-1] == pytest.approx(W.midstance_speed, abs=1e-6)
+    if strategy != "tight":
+        assert p.total_time == pytest.approx(p.nominal_time, abs=1e-6)
+    # Energy over a walk that starts and ends at the same speed: push-off plus collision work is the
+    # potential energy gained, 2 alpha delta per step in the linearized pendulum.
+    net = p.steps.pushoff_work.sum() + p.steps.collision_work.sum()
+    assert net == pytest.approx(2 * W.alpha * p.steps.delta.sum(), abs=1e-8)
+
+
+MODEL_WALKERS = {"exact pendulum": Walker(pendulum="nonlinear"),
+                 "S(v)": Walker(step_length_exponent=steplength.PREFERRED_EXPONENT),
+                 "both": Walker(pendulum="nonlinear",
+                                step_length_exponent=steplength.PREFERRED_EXPONENT)}
+
+
+@pytest.mark.parametrize("name", list(MODEL_WALKERS))
+def test_mapped_formulation_of_the_model_options_solves_the_same_problem(monkeypatch, name):
+    """The exact pendulum and the speed-dependent step length go through the same per-step
+    residuals in the mapped chunks (two whole chunks and a remainder) as in the SX graph."""
+    w, n = MODEL_WALKERS[name], 37
+    window = nlp.Window(n)
+    delta = np.random.default_rng(n).uniform(-0.08, 0.08, n)
+    args = (window, delta, w, w.midstance_speed, w.midstance_speed, n * w.step_time)
+    short = nlp.solve(*args)
+    monkeypatch.setattr(nlp, "SQP_MAX_STEPS", 4)
+    mapped = nlp.solve(*args)
+    assert nlp.build(window, "ipopt", model=w.model).name().endswith("_mapped")
+    np.testing.assert_allclose(mapped.x, short.x, atol=2e-6)
+
+
+@pytest.mark.parametrize("name", list(MODEL_WALKERS))
+def test_long_terrains_with_the_model_options_meet_their_promises(name):
+    """300 footfalls: past SQP_MAX_STEPS, so IPOPT on the mapped formulation of that model."""
+    from walklib import Terrain, plan
+    w = MODEL_WALKERS[name]
+    heights = np.cumsum(np.random.default_rng(7).choice([-1, 0, 1], 288)) * 0.025
+    before = nlp.SOLVES["ipopt"]
+    p = plan(Terrain.from_heights(np.clip(heights, -0.3, 0.3)), w)
+    assert len(p.steps) == 300 > nlp.SQP_MAX_STEPS and nlp.SOLVES["ipopt"] > before
+    assert p.steps.midstance_speed.iloc[-1] == pytest.approx(w.midstance_speed, abs=1e-6)
+    assert p.total_time == pytest.approx(p.nominal_time, abs=1e-6)
+    assert np.all(p.steps.pushoff_impulse >= -1e-9)
+    # Energy: push-off plus collision work is the potential energy gained, which the exact
+    # pendulum counts exactly (the height change) and the linear one as 2 alpha_k delta_k.
+    net = p.steps.pushoff_work.sum() + p.steps.collision_work.sum()
+    alpha = np.arcsin(p.steps.step_length / 2)
+    gained = (p.steps.height.iloc[-1] if w.pendulum == "nonlinear"
+              else float((2 * alpha * p.steps.delta).sum()))
+    assert net == pytest.approx(gained, abs=1e-8)
+    if not w.fixed_step_length:
+        assert np.ptp(p.steps.step_length) > 0.01          # the steps really follow the speed
+
+
+def test_the_cache_key_holds_the_model_and_a_misplaced_model_is_an_error():
+    window = nlp.Window(9)
+    solvers = {m: nlp.build(window, model=m) for m in
+               [("linear", True), ("nonlinear", True), ("linear", False), ("nonlinear", False)]}
+    assert len({id(s) for s in solvers.values()}) == 4
+    assert solvers[("linear", True)] is nlp.build(window)            # the paper's model: default
+    assert solvers[("nonlinear", False)].size1_in("p") == 9 + 7      # db, ..., alpha, T, V, beta
+    with pytest.raises(TypeError, match=r"a walker's model goes in model=\.\.\."):
+        nlp.build(window, "sqpmethod", ("nonlinear", True))          # the third argument is mapped
+    with pytest.raises(ValueError, match="unknown pendulum 'exact'"):
+        nlp.build(window, model=("exact", True))

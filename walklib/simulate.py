@@ -7,7 +7,7 @@ import pandas as pd
 from . import stepmap
 from .errors import PlanError
 from .terrain import Terrain
-from .walker import Walker
+from .walker import Walker, as_walker
 
 #: Columns of a plan's per-step table, and their units (dimensionless: M = g = L = 1).
 STEP_COLUMNS = {
@@ -51,50 +51,87 @@ def simulate(terrain: Terrain, impulses, walker: Walker | None = None,
     >>> bool(np.allclose(steps.midstance_speed, w.midstance_speed))
     True
     """
-    walker = walker or Walker()
+    return table(walk_arrays(terrain, impulses, walker, v0))
+
+
+def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
+                v0: float | None = None) -> dict:
+    """The per-step columns of :func:`simulate` as NumPy arrays (no DataFrame), in order.
+
+    Raises
+    ------
+    PlanError
+        If the walker cannot reach mid-stance on some step (it falls back), or, with a
+        speed-dependent step length, if a step is too short for its height change.
+
+    Examples
+    --------
+    >>> w = Walker()
+    >>> cols = walk_arrays(Terrain.named("U"), [w.pushoff_impulse] * 13, w)
+    >>> list(cols) == list(STEP_COLUMNS), bool(cols["time_gain"][-1] < 0)   # the up-step costs time
+    (True, True)
+    """
+    walker = as_walker(walker)
     deltas = terrain.deltas(walker)  # at the nominal step length; also validates the terrain
-    impulses = np.asarray(impulses, dtype=float)
+    impulses = np.array(impulses, dtype=float)  # a copy: the table keeps its own
     if impulses.shape != deltas.shape:
         raise ValueError(f"need one push-off per step: {len(deltas)} steps, got {impulses.size} impulses.")
     n = len(deltas)
-    rows = {c: np.empty(n) for c in ("midstance_speed", "step_time", "pushoff_work",
-                                     "collision_work", "delta", "step_length")}
-    v = walker.midstance_speed if v0 is None else v0
-    for k in range(n):
-        alpha, delta = walker.step_geometry(v, deltas[k])
-        if not abs(delta) < alpha:
+    fixed = walker.fixed_step_length
+    s = stepmap.walk(walker.midstance_speed if v0 is None else v0, impulses, deltas, walker.alpha,
+                     walker.pendulum, geometry=None if fixed else walker.step_geometry)
+    if not fixed:  # the walk stops at a step too short for its height change
+        with np.errstate(invalid="ignore"):
+            short = np.flatnonzero(np.isfinite(s.alpha) & ~(np.abs(s.delta) < s.alpha))
+        if short.size:
+            k = int(short[0])
+            start = ((walker.midstance_speed if v0 is None else v0) if k == 0
+                     else s.next_midstance_speed[k - 1])
             raise PlanError(
-                f"the step onto footfall i={k - terrain.pad} of terrain {terrain.name!r}, taken at "
-                f"mid-stance speed {v:.3f}, is {2 * np.sin(alpha):.3f} L long: too short for its "
-                f"height change of {walker.step_length * np.sin(deltas[k]):+.3f} L",
-                status="step too short",
+                f"the step onto footfall i={k - terrain.pad} of terrain {terrain.name!r}, "
+                f"taken at mid-stance speed {float(start):.3f}, is "
+                f"{2 * np.sin(s.alpha[k]):.3f} L long: too short for its height change of "
+                f"{walker.step_length * np.sin(deltas[k]):+.3f} L", status="step too short",
                 hint="walk faster before the step (strategy 'min-work'), or lower the step")
-        s = stepmap.step(v, impulses[k], delta, alpha, walker.pendulum)
-        rows["delta"][k], rows["step_length"][k] = delta, 2 * np.sin(alpha)
-        if not np.isfinite(s.next_midstance_speed):
-            raise PlanError(
-                f"the walker cannot reach mid-stance after footfall i={k - terrain.pad} of terrain "
-                f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed):.3f} does not "
-                f"carry it past the landing angle (it falls back)", status="fell back",
-                hint="push off harder before the step (strategy 'min-work'), or lower the step")
-        v = s.next_midstance_speed
-        rows["midstance_speed"][k], rows["step_time"][k] = v, s.step_time
-        rows["pushoff_work"][k], rows["collision_work"][k] = s.pushoff_work, s.collision_work
-    if walker.fixed_step_length:
-        rows["step_length"][:] = walker.step_length
-    lengths = rows["step_length"] * np.cos(rows["delta"])  # horizontal distance of each step
-    tau = rows["step_time"]
+    fell = np.flatnonzero(~np.isfinite(s.next_midstance_speed))
+    if fell.size:
+        k = int(fell[0])
+        raise PlanError(
+            f"the walker cannot reach mid-stance after footfall i={k - terrain.pad} of terrain "
+            f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed[k]):.3f} "
+            "does not carry it past the landing angle (it falls back)", status="fell back",
+            hint="push off harder before the step (strategy 'min-work'), or lower the step")
+    if fixed:
+        step_length = np.full(n, walker.step_length)
+        lengths = terrain.horizontal_step_lengths(walker, deltas)
+    else:
+        step_length = 2 * np.sin(s.alpha)
+        lengths = step_length * np.cos(s.delta)  # horizontal distance of each step
+    tau = s.step_time
     # Stride speed ending at footfall k: the step before the walk counts as nominal.
     prev_len = np.concatenate([[walker.step_length], lengths[:-1]])
     prev_tau = np.concatenate([[walker.step_time], tau[:-1]])
-    table = pd.DataFrame({
-        "i": terrain.i, "height": np.asarray(terrain.heights), "delta": rows["delta"],
-        "pushoff_impulse": impulses, "pushoff_work": rows["pushoff_work"],
-        "collision_work": rows["collision_work"], "step_time": tau,
-        "midstance_speed": rows["midstance_speed"],
+    return {
+        "i": terrain.i, "height": np.asarray(terrain.heights), "delta": s.delta,
+        "pushoff_impulse": impulses, "pushoff_work": s.pushoff_work,
+        "collision_work": s.collision_work, "step_time": tau,
+        "midstance_speed": s.next_midstance_speed,
         "stride_speed": (lengths + prev_len) / (tau + prev_tau),
         "time_gain": walker.step_time * np.arange(1, n + 1) - np.cumsum(tau),
-        "step_length": rows["step_length"],
-    })
-    table.attrs["units"] = dict(STEP_COLUMNS)
-    return table
+        "step_length": step_length,
+    }
+
+
+def table(columns: dict) -> pd.DataFrame:
+    """The per-step DataFrame of :func:`walk_arrays`' columns, units in ``attrs["units"]``.
+
+    Examples
+    --------
+    >>> w = Walker()
+    >>> steps = table(walk_arrays(Terrain.named("U"), [w.pushoff_impulse] * 13, w))
+    >>> steps.shape, steps.attrs["units"]["step_time"]
+    ((13, 11), 'mid-stance to mid-stance time (sqrt(L/g))')
+    """
+    steps = pd.DataFrame(columns, copy=False)
+    steps.attrs["units"] = dict(STEP_COLUMNS)
+    return steps

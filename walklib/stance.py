@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import stepmap
+from . import stepmap, validation
 from .pendulum import angle_at_time
 
 
@@ -42,6 +42,12 @@ def stance_trajectory(plan, samples_per_step: int = 25) -> pd.DataFrame:
     >>> bool(abs(traj.t.iloc[-1] - plan("U").total_time) < 1e-9)
     True
     """
+    from .plan import Plan
+    if not isinstance(plan, Plan):
+        raise TypeError(f"stance_trajectory needs a walklib.Plan, got {type(plan).__name__}: "
+                        "pass the result of walklib.plan(...).")
+    samples_per_step = validation.whole(samples_per_step, "samples_per_step", minimum=2,
+                                        maximum=100_000)
     w, steps = plan.walker, plan.steps
     alphas = np.arcsin(steps.step_length.to_numpy() / 2)
     lengths = steps.step_length.to_numpy() * np.cos(steps.delta.to_numpy())

@@ -58,6 +58,10 @@ def _is_symbolic(*args) -> bool:
     return _ca is not None and any(isinstance(a, (_ca.SX, _ca.MX, _ca.DM)) for a in args)
 
 
+def _floats(*args) -> bool:
+    return all(isinstance(a, float) for a in args)  # Python floats and NumPy float64 scalars
+
+
 def step_alpha(v, alpha, nominal_speed, exponent):
     """Half inter-leg angle of a step that starts at mid-stance speed ``v`` (rad).
 
@@ -71,11 +75,15 @@ def step_alpha(v, alpha, nominal_speed, exponent):
     >>> bool(step_alpha(0.3, 0.41, 0.44, 0.42) < 0.41)       # slower: shorter steps
     True
     """
-    if not _is_symbolic(v, alpha, nominal_speed, exponent) and exponent == 0:
+    symbolic = _is_symbolic(v, alpha, nominal_speed, exponent)
+    if not symbolic and exponent == 0:
         return alpha
     ratio = (v / nominal_speed) ** exponent
-    if _is_symbolic(v, alpha, nominal_speed, exponent):
+    if symbolic:
         return _ca.asin(_ca.sin(alpha) * ratio)
+    if _floats(v, alpha, ratio):  # one step of a re-simulation: math is 10x faster than NumPy
+        x = math.sin(alpha) * ratio
+        return math.asin(x) if abs(x) <= 1 else math.nan   # NaN beyond the longest step, as NumPy
     return np.arcsin(np.sin(alpha) * ratio)
 
 
@@ -91,6 +99,9 @@ def landing_angle(height_change, alpha):
     """
     if _is_symbolic(height_change, alpha):
         return _ca.asin(height_change / (2 * _ca.sin(alpha)))
+    if _floats(height_change, alpha):
+        x = height_change / (2 * math.sin(alpha))
+        return math.asin(x) if abs(x) <= 1 else math.nan
     with np.errstate(invalid="ignore"):
         return np.arcsin(height_change / (2 * np.sin(alpha)))
 

@@ -1,8 +1,9 @@
 """The step-to-step map of the inverted-pendulum walker (paper eqs 1-6).
 
 Every formula of the model lives here exactly once. Each function works on
-Python floats, NumPy arrays and CasADi symbols alike, so the same expressions
-drive the simulation, the plots and the optimizer.
+Python floats (evaluated with :mod:`math`, the fast path), NumPy arrays and
+CasADi symbols alike, so the same expressions drive the simulation, the plots
+and the optimizer. :func:`walk` applies the map step after step.
 
 Units are dimensionless (M = g = L = 1): speeds in sqrt(gL), times in
 sqrt(L/g), work in MgL. By default the pendulum is linearized (theta'' = theta),
@@ -27,6 +28,8 @@ One *step* runs from one mid-stance (stance leg vertical) to the next:
 """
 from __future__ import annotations
 
+import math
+from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
@@ -42,24 +45,45 @@ except ImportError:  # pragma: no cover
     _ca = None
 
 
+_CA_TYPES = (_ca.SX, _ca.MX, _ca.DM) if _ca is not None else ()
+# The three ways to evaluate a formula: Python floats (the fast path for a walk re-simulated
+# step by step), NumPy arrays, CasADi symbols. The formulas below are written once for all three.
+_MATH = SimpleNamespace(sqrt=math.sqrt, asinh=math.asinh, cos=math.cos, sin=math.sin)
+_NUMPY = SimpleNamespace(sqrt=np.sqrt, asinh=np.arcsinh, cos=np.cos, sin=np.sin)
+_CASADI = SimpleNamespace(sqrt=_ca.sqrt, asinh=_ca.asinh, cos=_ca.cos, sin=_ca.sin) if _ca else None
+
+
+def _lib(*args):
+    """math for plain Python floats and ints, CasADi if any argument is symbolic, else NumPy."""
+    lib = _MATH
+    for a in args:
+        kind = type(a)
+        if kind is float or kind is int:
+            continue
+        if isinstance(a, _CA_TYPES):
+            return _CASADI
+        lib = _NUMPY
+    return lib
+
+
 def _is_symbolic(*args) -> bool:
-    return _ca is not None and any(isinstance(a, (_ca.SX, _ca.MX, _ca.DM)) for a in args)
+    return _lib(*args) is _CASADI
 
 
 def _sqrt(x, *like):
-    return _ca.sqrt(x) if _is_symbolic(x, *like) else np.sqrt(x)
+    return _lib(x, *like).sqrt(x)
 
 
 def _asinh(x, *like):
-    return _ca.asinh(x) if _is_symbolic(x, *like) else np.arcsinh(x)
+    return _lib(x, *like).asinh(x)
 
 
 def _cos(x, *like):
-    return _ca.cos(x) if _is_symbolic(x, *like) else np.cos(x)
+    return _lib(x, *like).cos(x)
 
 
 def _sin(x, *like):
-    return _ca.sin(x) if _is_symbolic(x, *like) else np.sin(x)
+    return _lib(x, *like).sin(x)
 
 
 def check_pendulum(pendulum: str) -> str:
@@ -160,7 +184,7 @@ def rise_threshold(delta, alpha, pendulum="linear"):
     if check_pendulum(pendulum) == "linear":
         return alpha + delta
     half = (alpha + delta) / 2
-    return 2 * (_ca.sin(half) if _is_symbolic(half) else np.sin(half))
+    return 2 * _sin(half, half)
 
 
 def fall_time(v, delta, alpha, pendulum="linear"):
@@ -286,15 +310,119 @@ def step(v, impulse, delta, alpha, pendulum="linear"):
     """
     v_minus = pre_transition_speed(v, delta, alpha, pendulum)
     v_plus = post_transition_speed(v_minus, impulse, alpha)
-    energy = midstance_speed_squared(v_plus, delta, alpha, pendulum)
-    if _is_symbolic(v, impulse, delta, alpha):
-        v_next = _sqrt(energy, energy)
-    else:
-        # The walker reaches mid-stance only if it rises past the landing angle.
-        reaches = np.asarray(v_plus > rise_threshold(delta, alpha, pendulum))
-        v_next = np.sqrt(np.where(reaches, np.asarray(energy, dtype=float), np.nan))
-        if v_next.ndim == 0:
-            v_next = float(v_next)
+    v_next = _rise_to_midstance(v_plus, delta, alpha, pendulum)
     tau = fall_time(v, delta, alpha, pendulum) + rise_time(v_next, delta, alpha, pendulum)
     return Step(v_next, tau, v_minus, v_plus, pushoff_work(impulse),
                 collision_work(v_minus, impulse, v_plus))
+
+
+def _rise_to_midstance(v_plus, delta, alpha, pendulum="linear"):
+    """Mid-stance speed after the transition; NaN where the walker does not rise past ``delta``."""
+    energy = midstance_speed_squared(v_plus, delta, alpha, pendulum)
+    lib = _lib(v_plus, delta, alpha)
+    if lib is _CASADI:
+        return _ca.sqrt(energy)
+    # The walker reaches mid-stance only if it rises past the landing angle.
+    threshold = rise_threshold(delta, alpha, pendulum)
+    if lib is _MATH:
+        # (energy >= 0 follows from v_plus > threshold up to rounding; never sqrt a negative)
+        return math.sqrt(energy) if v_plus > threshold and energy > 0 else math.nan
+    reaches = np.asarray(v_plus > threshold)
+    v_next = np.sqrt(np.where(reaches, np.asarray(energy, dtype=float), np.nan))
+    return float(v_next) if v_next.ndim == 0 else v_next
+
+
+class Walk(NamedTuple):
+    """A walk of many steps: :class:`Step`'s quantities as arrays, and each step's geometry."""
+
+    next_midstance_speed: np.ndarray
+    step_time: np.ndarray
+    pre_transition_speed: np.ndarray
+    post_transition_speed: np.ndarray
+    pushoff_work: np.ndarray
+    collision_work: np.ndarray
+    alpha: np.ndarray     # half inter-leg angle of each step (rad)
+    delta: np.ndarray     # landing angle of each step (rad)
+
+
+def walk(v0, impulses, deltas, alpha, pendulum="linear", geometry=None) -> Walk:
+    """Walk step after step from mid-stance speed ``v0``: :func:`step` on each footfall in turn.
+
+    Each step starts from the mid-stance speed the previous one ended with. The
+    chain of speeds is computed with Python floats (one step is a few scalar
+    operations), then every quantity of every step at once with :func:`step` on arrays.
+
+    Parameters
+    ----------
+    v0 : float
+        Mid-stance speed before the first step (sqrt(gL)).
+    impulses, deltas : array_like
+        Push-off impulse (sqrt(gL)) and landing angle (rad) of each step.
+    alpha : float
+        Half the inter-leg angle (rad).
+    pendulum : {"linear", "nonlinear"}
+        The paper's linearized stance pendulum, or the exact one.
+    geometry : callable, optional
+        ``geometry(v, delta) -> (alpha_k, delta_k)``: the half inter-leg angle and
+        landing angle of a step that starts at mid-stance speed ``v`` onto a footfall
+        whose landing angle at the nominal step length is ``delta``
+        (:meth:`walklib.Walker.step_geometry` for a speed-dependent step length).
+        Called once per step, on floats. Default: every step has ``alpha`` and its ``delta``.
+
+    Returns
+    -------
+    Walk
+        Arrays with one entry per step: :class:`Step`'s fields, then each step's
+        ``alpha`` and ``delta``. From the step on which the walker falls back
+        (cannot reach mid-stance) on, ``next_midstance_speed`` and ``step_time`` are
+        NaN; that step's pre- and post-transition speeds are still given. So they are
+        from a step whose geometry does not exist (``not |delta_k| < alpha_k``: the
+        step is too short for its height change).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> vm = pre_transition_speed(0.44, 0.0, 0.41)
+    >>> s = walk(0.44, np.full(3, nominal_impulse(vm, 0.41)), np.zeros(3), 0.41)
+    >>> np.round(s.next_midstance_speed, 6).tolist(), np.round(s.step_time, 4).tolist()
+    ([0.44, 0.44, 0.44], [1.6647, 1.6647, 1.6647])
+    """
+    impulses = np.asarray(impulses, dtype=float)
+    deltas = np.asarray(deltas, dtype=float)
+    if impulses.shape != deltas.shape or deltas.ndim != 1:
+        raise ValueError(f"walk needs one push-off impulse per landing angle (1-D arrays), got "
+                         f"shapes {impulses.shape} and {deltas.shape}.")
+    check_pendulum(pendulum)
+    alpha = float(alpha)
+    pre, post, rise = pre_transition_speed, post_transition_speed, _rise_to_midstance
+    starts, v = [], float(v0)
+    if geometry is None:
+        for impulse, delta in zip(impulses.tolist(), deltas.tolist()):
+            if not v > 0:  # fell back on the previous step (NaN), or no speed to start from
+                break
+            starts.append(v)
+            v = rise(post(pre(v, delta, alpha, pendulum), impulse, alpha), delta, alpha, pendulum)
+        angles, step_deltas, bad = alpha, deltas, None
+    else:
+        alphas, step_deltas = [], []
+        for impulse, delta in zip(impulses.tolist(), deltas.tolist()):
+            if not v > 0:
+                break
+            a, d = geometry(v, delta)
+            a, d = float(a), float(d)
+            starts.append(v)
+            alphas.append(a)
+            step_deltas.append(d)
+            if not abs(d) < a:  # too short a step for its height change: the walk ends here
+                break
+            v = rise(post(pre(v, d, a, pendulum), impulse, a), d, a, pendulum)
+        missing = [math.nan] * (deltas.size - len(alphas))
+        angles, step_deltas = np.array(alphas + missing), np.array(step_deltas + missing)
+        with np.errstate(invalid="ignore"):
+            bad = ~(np.abs(step_deltas) < angles)
+    starts = np.array(starts + [math.nan] * (deltas.size - len(starts)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = step(starts, impulses, step_deltas, angles, pendulum)
+    if bad is not None and bad.any():
+        s.next_midstance_speed[bad] = s.step_time[bad] = np.nan
+    return Walk(*s, alpha=np.broadcast_to(angles, deltas.shape), delta=step_deltas)

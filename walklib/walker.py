@@ -2,20 +2,19 @@
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 
 from . import pendulum as _pendulum
-from . import steplength, stepmap
+from . import steplength, stepmap, validation
 from .errors import PlanError
 from .units import GRAVITY
 
 # Paper, Methods ("Nominal model parameters"): half inter-leg angle and mid-stance speed.
 ALPHA = 0.41
 MIDSTANCE_SPEED = 0.44
+_UNITS = {"alpha": "rad", "midstance_speed": "sqrt(gL)"}
 
 
 @dataclass(frozen=True)
@@ -27,7 +26,9 @@ class Walker:
     alpha : float
         Half the inter-leg angle at the step-to-step transition (rad). Paper: 0.41.
     midstance_speed : float
-        Nominal forward speed at mid-stance (sqrt(gL)). Paper: 0.44.
+        Nominal forward speed at mid-stance (sqrt(gL)). Paper: 0.44. It must be below the
+        centripetal limit at which the walker would leave the ground
+        (:meth:`max_midstance_speed`: 0.865 for alpha = 0.41).
     pendulum : {"linear", "nonlinear"}
         Stance dynamics: the paper's linearized pendulum theta'' = theta (default), or
         the exact inverted pendulum theta'' = sin(theta). Push-off and collision (eq 1),
@@ -38,12 +39,13 @@ class Walker:
         the paper's fixed step length; 0.42 (:data:`walklib.steplength.PREFERRED_EXPONENT`):
         the human preferred relationship. Between 0 and 1.
 
+    The numbers are Python or NumPy numbers (stored as float); other types are a TypeError.
+
     The nominal gait is derived from ``alpha`` and ``midstance_speed`` with the chosen
     pendulum: push-off impulse and work, step time, pre- and post-collision speed, step
     length and stride speed. It is the fixed point of the step map on level ground,
     where every step has the nominal length whatever ``step_length_exponent`` is.
     Make variants with :func:`dataclasses.replace`.
-
     Examples
     --------
     >>> w = Walker()
@@ -69,20 +71,76 @@ class Walker:
 
     def __post_init__(self):
         for name in ("alpha", "midstance_speed"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
+            value = validation.real(getattr(self, name), f"Walker {name}", _UNITS[name])
+            if not math.isfinite(value) or value <= 0:
                 raise ValueError(f"Walker {name} must be a positive finite number, got {value!r}.")
+            object.__setattr__(self, name, value)  # NumPy scalars become Python floats
         if self.alpha >= math.pi / 4:
-            raise ValueError(f"Walker alpha must be below pi/4 (legs at most 90 degrees apart), got {self.alpha!r}.")
-        if not isinstance(self.pendulum, str) or self.pendulum not in stepmap.PENDULUMS:
+            raise ValueError(f"Walker alpha must be below pi/4 (legs at most 90 degrees apart), "
+                             f"got {self.alpha!r}.")
+        if not isinstance(self.pendulum, str):
+            raise TypeError(f"Walker pendulum must be the string 'linear' (the paper's) or "
+                            f"'nonlinear' (exact), got {self.pendulum!r} of type "
+                            f"{type(self.pendulum).__name__}.")
+        if self.pendulum not in stepmap.PENDULUMS:
             raise ValueError(f"Walker pendulum must be 'linear' (the paper's) or 'nonlinear' "
                              f"(exact), got {self.pendulum!r}.")
         beta = self.step_length_exponent
-        if (isinstance(beta, bool) or not isinstance(beta, numbers.Real) or not math.isfinite(beta)
-                or not 0 <= beta <= 1):
+        if not isinstance(beta, (bool, np.bool_)):
+            beta = validation.real(beta, "Walker step_length_exponent")
+        if isinstance(beta, (bool, np.bool_)) or not math.isfinite(beta) or not 0 <= beta <= 1:
             raise ValueError(f"Walker step_length_exponent must be a number from 0 (fixed step "
                              f"length) to 1 (human preferred: {steplength.PREFERRED_EXPONENT}), "
                              f"got {beta!r}.")
+        object.__setattr__(self, "step_length_exponent", beta)
+        if not self.keeps_ground_contact(self.midstance_speed, self.alpha, self.pendulum):
+            limit = self.max_midstance_speed(self.alpha, self.pendulum)
+            raise ValueError(
+                f"Walker midstance_speed {self.midstance_speed!r} sqrt(gL) is too fast to walk "
+                f"with alpha={self.alpha!r}: by the end of the stance the centripetal acceleration "
+                "v**2/L would exceed the pull of gravity along the leg, g cos(alpha), so the "
+                "walker leaves the ground (centripetal limit). Use a mid-stance speed below "
+                f"{validation.below(limit)} sqrt(gL).")
+
+    @staticmethod
+    def keeps_ground_contact(midstance_speed: float, alpha: float,
+                             pendulum: str = "linear") -> bool:
+        """Whether the nominal stance keeps the foot on the ground (centripetal limit).
+
+        Along the stance the leg pushes on the ground only while the centripetal
+        acceleration ``v**2 / L`` stays below gravity's component along the leg,
+        ``g cos(theta)``. Falling from mid-stance the speed grows and ``cos(theta)``
+        shrinks, so the tightest point is the transition at ``theta = alpha``:
+        ``pre_transition_speed**2 < cos(alpha)`` (dimensionless), with the stance
+        speeds of the walker's own pendulum: ``v**2 + alpha**2`` for the linear one,
+        the exact ``v**2 + 2 (1 - cos alpha)`` for ``pendulum="nonlinear"``.
+
+        Examples
+        --------
+        >>> Walker.keeps_ground_contact(0.44, 0.41), Walker.keeps_ground_contact(0.9, 0.41)
+        (True, False)
+        """
+        if not midstance_speed < 1.0:  # v**2 > g L already at mid-stance (and no overflow below)
+            return False
+        v_minus = stepmap.pre_transition_speed(midstance_speed, 0.0, alpha, pendulum)
+        return bool(v_minus**2 < math.cos(alpha))
+
+    @staticmethod
+    def max_midstance_speed(alpha: float, pendulum: str = "linear") -> float:
+        """Highest mid-stance speed (sqrt(gL)) at which a walker with this ``alpha`` keeps contact.
+
+        Examples
+        --------
+        >>> round(Walker.max_midstance_speed(0.41), 4)   # sqrt(cos(0.41) - 0.41**2)
+        0.8655
+        >>> round(Walker.max_midstance_speed(0.41, "nonlinear"), 4)   # sqrt(3 cos(0.41) - 2)
+        0.8668
+        """
+        lo, hi = 0.0, 1.0
+        for _ in range(60):  # bisection on keeps_ground_contact: the model's own stance speeds
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if Walker.keeps_ground_contact(mid, alpha, pendulum) else (lo, mid)
+        return lo
 
     @classmethod
     def from_si(cls, speed: float, leg_length: float = 1.0, step_length: float | None = None,
@@ -112,25 +170,43 @@ class Walker:
         >>> bool(exact.midstance_speed > w.midstance_speed)
         True
         """
-        for name, value in (("speed", speed), ("leg_length", leg_length), ("gravity", gravity)):
-            if not math.isfinite(value) or value <= 0:
-                raise ValueError(f"{name} must be positive (SI units), got {value!r}.")
+        speed = validation.positive(speed, "speed", "m/s")
+        leg_length = validation.positive(leg_length, "leg_length", "m")
+        gravity = validation.positive(gravity, "gravity", "m/s^2")
+        stepmap.check_pendulum(pendulum)
         if step_length is None:
             alpha = ALPHA
         else:
-            if not math.isfinite(step_length) or not 0 < step_length < 2 * leg_length * math.sin(math.pi / 4):
+            step_length = validation.real(step_length, "step_length", "m")
+            longest = 2 * leg_length * math.sin(math.pi / 4)
+            if not math.isfinite(step_length) or not 0 < step_length < longest:
                 raise ValueError(
-                    f"step_length must be between 0 and {2 * leg_length * math.sin(math.pi / 4):.3f} m "
+                    f"step_length must be between 0 and {validation.below(longest, 3)} m "
                     f"for a {leg_length} m leg, got {step_length!r}.")
             alpha = math.asin(step_length / (2 * leg_length))
         stride_speed = speed / math.sqrt(gravity * leg_length)
         step_time = 2 * math.sin(alpha) / stride_speed
-        linear_speed = alpha / math.sinh(step_time / 2)
-        if stepmap.check_pendulum(pendulum) == "linear":
-            v = linear_speed
-        else:
-            v = _exact_midstance_speed(alpha, step_time / 2, linear_speed)
-        return cls(alpha=alpha, midstance_speed=v, pendulum=pendulum,
+        if step_time > 1400:  # sinh would overflow; no one walks a step in 1400 sqrt(L/g)
+            raise ValueError(f"{speed} m/s is too slow to walk with a {leg_length} m leg: a step "
+                             f"would take {step_time:.4g} sqrt(L/g). Use a speed of at least "
+                             "0.001 m/s.")
+        midstance_speed = alpha / math.sinh(step_time / 2)   # the linear pendulum's
+        if pendulum == "nonlinear":
+            try:
+                midstance_speed = _exact_midstance_speed(alpha, step_time / 2, midstance_speed)
+            except ValueError:  # no root in the bracket: the elliptic step time underflows
+                raise ValueError(
+                    f"{speed} m/s is too slow to walk with the exact pendulum and a {leg_length} m "
+                    f"leg: a step would take {step_time:.4g} sqrt(L/g), and no mid-stance speed "
+                    "gives so long an exact step time in floating point. Use a faster speed (at "
+                    "least 0.03 m/s for a 1 m leg).") from None
+        if not cls.keeps_ground_contact(midstance_speed, alpha, pendulum):
+            raise ValueError(
+                f"{speed} m/s is too fast to walk with a {leg_length} m leg and alpha={alpha:.4g}: "
+                f"it needs a mid-stance speed of {midstance_speed:.4g} sqrt(gL), above the "
+                f"centripetal limit {validation.below(cls.max_midstance_speed(alpha, pendulum))} "
+                "at which the walker leaves the ground. Use a lower speed (or a longer step).")
+        return cls(alpha=alpha, midstance_speed=midstance_speed, pendulum=pendulum,
                    step_length_exponent=step_length_exponent)
 
     # --- the nominal gait -------------------------------------------------
@@ -226,7 +302,8 @@ class Walker:
         if self.fixed_step_length:
             return self.alpha, delta
         alpha = self.step_alpha(v)
-        return alpha, steplength.landing_angle(self.step_length * np.sin(delta), alpha)
+        return alpha, steplength.landing_angle(self.step_length * stepmap._sin(delta, delta),
+                                               alpha)
 
     def take_step(self, v, impulse, delta=0.0) -> stepmap.Step:
         """One step of this walker's map from mid-stance speed ``v`` onto a footfall.
@@ -248,9 +325,11 @@ class Walker:
         >>> bool(abs(s.next_midstance_speed - w.midstance_speed) < 1e-12)
         True
         """
+        if self.fixed_step_length:  # the paper's model, and the fast path of a re-simulation
+            return stepmap.step(v, impulse, delta, self.alpha, self.pendulum)
         alpha, d = self.step_geometry(v, delta)
-        numeric = not any(isinstance(x, (ca.SX, ca.MX, ca.DM)) for x in (v, impulse, delta))
-        if not self.fixed_step_length and numeric and not np.all(np.abs(d) < alpha):
+        numeric = not stepmap._is_symbolic(v, impulse, delta)
+        if numeric and not np.all(np.abs(d) < alpha):
             raise PlanError(
                 f"at mid-stance speed {float(np.min(v)):.3f} the step is "
                 f"{2 * float(np.min(np.sin(alpha))):.3f} L long, too short for its height change "
@@ -270,6 +349,29 @@ class Walker:
         return {name: getattr(self, name) for name in (
             "midstance_speed", "post_transition_speed", "pre_transition_speed", "pushoff_impulse",
             "pushoff_work", "step_length", "step_time", "stride_speed")}
+
+
+def as_walker(walker) -> Walker:
+    """``walker`` itself, or the paper's walker for ``None``; TypeError for anything else.
+
+    Examples
+    --------
+    >>> as_walker(None) == Walker()
+    True
+    >>> as_walker("x")
+    Traceback (most recent call last):
+    ...
+    TypeError: walker must be a walklib.Walker (or None for the paper's walker), got 'x' of type
+    str: make one with Walker(alpha=0.41, midstance_speed=0.44) or Walker.from_si(speed_m_per_s).
+    """
+    if walker is None:
+        return Walker()
+    if not isinstance(walker, Walker):
+        raise TypeError(f"walker must be a walklib.Walker (or None for the paper's walker), got "
+                        f"{walker!r} of type {type(walker).__name__}: make one with "
+                        f"Walker(alpha={ALPHA}, midstance_speed={MIDSTANCE_SPEED}) or "
+                        "Walker.from_si(speed_m_per_s).")
+    return walker
 
 
 def _exact_midstance_speed(alpha: float, half_step_time: float, linear_speed: float) -> float:

@@ -17,7 +17,7 @@ from matplotlib.ticker import MaxNLocator
 
 from ..linearization import small_angle_error
 from ._common import axes_or_new, mark_first_uneven
-from .comparison import TERRAIN_COLORS
+from .colors import TERRAIN_COLORS
 from .model import LABELS
 
 #: Line styles of the two members of a pair of plans (e.g. linear vs exact pendulum).
