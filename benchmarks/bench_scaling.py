@@ -60,6 +60,8 @@ _CHILD = textwrap.dedent("""
     import walklib
     from walklib.terrain import HEIGHT_UNIT, PROFILES
     n, strategy = int(sys.argv[1]), sys.argv[2]
+    options = json.loads(sys.argv[3]) if len(sys.argv) > 3 else {}   # Walker(**options)
+    walker = walklib.Walker(**options) if options else None
     def rss_mb():
         return int(open("/proc/self/statm").read().split()[1]) * 4096 / 2**20
     changes = np.array([float(c) for c in PROFILES["C1"]]) * HEIGHT_UNIT
@@ -68,11 +70,11 @@ _CHILD = textwrap.dedent("""
     terrain = walklib.Terrain.from_heights(heights, pad=pad)
     base = rss_mb()
     w0, c0 = time.perf_counter(), time.process_time()
-    p = walklib.plan(terrain, strategy=strategy)
+    p = walklib.plan(terrain, walker, strategy=strategy)
     first, first_cpu = time.perf_counter() - w0, time.process_time() - c0
     peak, after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, rss_mb()
     w0 = time.perf_counter()
-    walklib.plan(terrain, strategy=strategy)
+    walklib.plan(terrain, walker, strategy=strategy)
     again = time.perf_counter() - w0
     print(json.dumps({"n": len(terrain), "first_s": first, "first_cpu_s": first_cpu, "again_s": again,
                       "peak_mb": peak, "import_rss_mb": base, "rss_after_mb": after,
@@ -97,9 +99,9 @@ _LENGTHS_CHILD = textwrap.dedent("""
 """)
 
 
-def extract_baseline(dest: Path, package: str = "walklib") -> Path:
-    """``walklib/`` of commit BASELINE into ``dest/<package>``; returns ``dest``."""
-    archive = subprocess.run(["git", "-C", str(ROOT), "archive", BASELINE, "walklib"],
+def extract_baseline(dest: Path, package: str = "walklib", commit: str | None = None) -> Path:
+    """``walklib/`` of ``commit`` (default BASELINE) into ``dest/<package>``; returns ``dest``."""
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", commit or BASELINE, "walklib"],
                              capture_output=True, check=True).stdout
     subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
     if package != "walklib":
@@ -122,9 +124,14 @@ def run_child(code: str, args, old_dir: Path | None, timeout: float):
     return json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def measure_plan(n: int, strategy: str = "min-work", old_dir: Path | None = None, timeout: float = 120):
-    """First and second ``plan()`` of an n-footfall terrain in a fresh process (None on timeout)."""
-    return run_child(_CHILD, [n, strategy], old_dir, timeout)
+def measure_plan(n: int, strategy: str = "min-work", old_dir: Path | None = None, timeout: float = 120,
+                 walker: dict | None = None):
+    """First and second ``plan()`` of an n-footfall terrain in a fresh process (None on timeout).
+
+    ``walker``: keyword arguments of the ``Walker`` planned (default the paper's walker).
+    """
+    return run_child(_CHILD, [n, strategy] + ([json.dumps(walker)] if walker else []), old_dir,
+                     timeout)
 
 
 def fitted_exponent(ns, times) -> float:
@@ -153,6 +160,25 @@ def strategies(sizes) -> list:
     for strategy in ("reactive", "tight"):
         for n in sizes:
             out.append({"strategy": strategy, **measure_plan(n, strategy)})
+    return out
+
+
+#: The model options of issue 11 (Walker keyword arguments), against the paper's walker.
+MODELS = {"linear": {}, "exact": {"pendulum": "nonlinear"},
+          "linear, S(v)": {"step_length_exponent": 0.42},
+          "exact, S(v)": {"pendulum": "nonlinear", "step_length_exponent": 0.42}}
+MODEL_SIZES = (1000, 10000)
+
+
+def models(sizes, repeats: int) -> list:
+    """Min-work plans of every model option on long terrains (mapped IPOPT path), fresh processes."""
+    out = []
+    for n in sizes:
+        for name, options in MODELS.items():
+            runs = [measure_plan(n, walker=options) for _ in range(repeats)]
+            best = min(runs, key=lambda r: r["first_s"])
+            out.append({"model": name, **best})
+            print(f"  {name} N={n}: {best['first_s']:.3f} s", file=sys.stderr, flush=True)
     return out
 
 
@@ -200,10 +226,11 @@ def crossover(sizes, repeats: int = 5) -> list:
     return rows
 
 
-def paper_terrains(repeats: int) -> list:
-    """Old and new ``plan(name)`` in one process, interleaved, after a warm-up of each."""
+def paper_terrains(repeats: int, commit: str | None = None) -> list:
+    """Old (``commit``, default BASELINE) and new ``plan(name)`` in one process, interleaved,
+    after a warm-up of each; "max abs diff" over the columns both tables have."""
     with tempfile.TemporaryDirectory() as tmp:
-        sys.path.insert(0, str(extract_baseline(Path(tmp), "walklib_old")))
+        sys.path.insert(0, str(extract_baseline(Path(tmp), "walklib_old", commit)))
         try:
             old = importlib.import_module("walklib_old")
         finally:
@@ -218,8 +245,9 @@ def paper_terrains(repeats: int) -> list:
                     t0 = time.perf_counter()
                     fn(name)
                     acc.append(time.perf_counter() - t0)
-            diff = float(np.max(np.abs(old.plan(name).steps.to_numpy(float)
-                                       - walklib.plan(name).steps.to_numpy(float))))
+            a, b = old.plan(name).steps, walklib.plan(name).steps
+            common = [c for c in a.columns if c in b.columns]
+            diff = float(np.max(np.abs(a[common].to_numpy(float) - b[common].to_numpy(float))))
             rows.append({"terrain": name, "n": len(walklib.Terrain.named(name)),
                          "old_min_ms": 1e3 * min(t_old), "old_median_ms": 1e3 * statistics.median(t_old),
                          "new_min_ms": 1e3 * min(t_new), "new_median_ms": 1e3 * statistics.median(t_new),
@@ -229,6 +257,28 @@ def paper_terrains(repeats: int) -> list:
 
 def report(results: dict) -> str:
     lines = [machine_line(results["machine"]), ""]
+    old_name = f"`{results['baseline']}`"
+    if "scaling" in results:
+        lines += _scaling_report(results, old_name)
+    lines += _strategies_and_lengths_report(results)
+    if "models" in results:
+        lines += ["", "Minimum-work plans of the model options on long terrains (the C1-like terrain "
+                      "as above; IPOPT on the mapped formulation), fresh process, best of "
+                      f"{results['model_repeats']}:", "",
+                  "| model | N | first (s) | CPU (s) | again (s) | peak (MB) | work change (%) |",
+                  "|---|---:|---:|---:|---:|---:|---:|"]
+        lines += [f"| {r['model']} | {r['n']} | {r['first_s']:.3f} | {r['first_cpu_s']:.3f} | "
+                  f"{r['again_s']:.3f} | {r['peak_mb']:.0f} | {r['work_change_percent']:+.3f} |"
+                  for r in results["models"]]
+    if "crossover" in results:
+        lines += _crossover_report(results)
+    if "paper" in results:
+        lines += _paper_report(results, old_name)
+    return "\n".join(lines)
+
+
+def _scaling_report(results, old_name) -> list:
+    lines = []
     rows = results["scaling"]["rows"]
     lines += ["#### Full-horizon min-work plan against terrain length",
               "",
@@ -237,7 +287,7 @@ def report(results: dict) -> str:
               "peak resident size of the process (`ru_maxrss`; importing walklib alone peaks at about "
               f"{rows[0]['new']['peak_mb']:.0f} MB and leaves {rows[0]['new']['import_rss_mb']:.0f} MB) "
               "and the resident size the plan adds (after it, minus after import). Old: walklib at "
-              f"`{BASELINE}`, one run, capped at {results['old_cap_s']:.0f} s.",
+              f"{old_name}, one run, capped at {results['old_cap_s']:.0f} s.",
               "",
               "| N | new first (s) | new CPU (s) | new again (s) | new peak (MB) | new added (MB) "
               "| old first (s) | old peak (MB) | old added (MB) | old / new |",
@@ -266,12 +316,18 @@ def report(results: dict) -> str:
     if len(old_rows) >= 2:
         exp_old = fitted_exponent([r["old"]["n"] for r in old_rows], [r["old"]["first_s"] for r in old_rows])
         lines.append(f"- Fitted exponent, old, N = {old_rows[0]['n']}-{old_rows[-1]['n']}: {exp_old:.2f}.")
-    lines += ["", "Reactive and tight plans (new path, fresh process, first call):", "",
-              "| strategy | N | first (s) | CPU (s) | again (s) | peak (MB) |", "|---|---:|---:|---:|---:|---:|"]
-    for r in results["strategies"]:
-        lines.append(f"| {r['strategy']} | {r['n']} | {r['first_s']:.3f} | {r['first_cpu_s']:.3f} | "
-                     f"{r['again_s']:.3f} | {r['peak_mb']:.0f} |")
-    for path in ("new", "old"):
+    return lines
+
+
+def _strategies_and_lengths_report(results) -> list:
+    lines = []
+    if "strategies" in results:
+        lines += ["", "Reactive and tight plans (new path, fresh process, first call):", "",
+                  "| strategy | N | first (s) | CPU (s) | again (s) | peak (MB) |", "|---|---:|---:|---:|---:|---:|"]
+        for r in results["strategies"]:
+            lines.append(f"| {r['strategy']} | {r['n']} | {r['first_s']:.3f} | {r['first_cpu_s']:.3f} | "
+                         f"{r['again_s']:.3f} | {r['peak_mb']:.0f} |")
+    for path in ("new", "old") if "lengths" in results else ():
         m = results["lengths"][path]
         lines += ["", f"Resident size while planning {m['rows'][-1]['lengths']} different lengths ({path} path, "
                       f"one process, 13 to {m['rows'][-1]['longest']} footfalls; "
@@ -279,6 +335,11 @@ def report(results: dict) -> str:
                   "| lengths planned | longest | RSS (MB) | elapsed (s) |", "|---:|---:|---:|---:|"]
         lines += [f"| {r['lengths']} | {r['longest']} | {r['rss_mb']:.0f} | {r['elapsed_s']:.1f} |"
                   for r in m["rows"]]
+    return lines
+
+
+def _crossover_report(results) -> list:
+    lines = []
     lines += ["", "Crossover: a min-work window solved by SQP on one SX graph or by IPOPT on the mapped "
                   "formulation, one process; build, and solve with the solver built (best of several), ms. "
                   f"walklib uses SQP up to `SQP_MAX_STEPS` steps.", "",
@@ -286,14 +347,22 @@ def report(results: dict) -> str:
     lines += [f"| {r['n']} | {1e3 * r['sqp_build_s']:.1f} | {1e3 * r['sqp_solve_s']:.2f} | "
               f"{1e3 * r['ipopt_mapped_build_s']:.1f} | {1e3 * r['ipopt_mapped_solve_s']:.2f} |"
               for r in results["crossover"]]
-    lines += ["", f"`walklib.plan(name)` on the paper's terrains, old and new in one process, interleaved, "
-                  f"R = {results['paper_repeats']} (ms):", "",
+    return lines
+
+
+def _paper_report(results, old_name) -> list:
+    lines = []
+    lines += ["", f"`walklib.plan(name)` on the paper's terrains, old ({old_name}) and new in one "
+                  f"process, interleaved, R = {results['paper_repeats']} (ms):", "",
               "| terrain | N | old min | old median | new min | new median | max abs diff |",
               "|---|---:|---:|---:|---:|---:|---:|"]
     for r in results["paper"]:
         lines.append(f"| {r['terrain']} | {r['n']} | {r['old_min_ms']:.3f} | {r['old_median_ms']:.3f} | "
                      f"{r['new_min_ms']:.3f} | {r['new_median_ms']:.3f} | {r['max_abs_diff']:.1e} |")
-    return "\n".join(lines)
+    return lines
+
+
+PARTS = ("scaling", "strategies", "lengths", "models", "crossover", "paper")
 
 
 def main(argv=None) -> int:
@@ -302,25 +371,39 @@ def main(argv=None) -> int:
     parser.add_argument("--repeats", type=int, default=3, help="fresh-process runs per N (new path)")
     parser.add_argument("--old-cap", type=float, default=60.0, help="time cap per old-path run (s)")
     parser.add_argument("--lengths", type=int, default=1000, help="different lengths planned (new path)")
+    parser.add_argument("--baseline", default=BASELINE,
+                        help=f"commit of the old path (default {BASELINE}, before issue 8)")
+    parser.add_argument("--parts", nargs="+", choices=PARTS, default=list(PARTS),
+                        help="which parts to run (default all)")
     parser.add_argument("--json", metavar="PATH", help="also write all numbers as JSON")
     args = parser.parse_args(argv)
     sizes = [n for n in SIZES if n <= 1000] if args.quick else list(SIZES)
     count = 300 if args.quick else args.lengths
     repeats = 1 if args.quick else args.repeats
-    results = {"machine": machine_info(), "old_cap_s": args.old_cap, "baseline": BASELINE}
+    parts = set(args.parts)
+    results = {"machine": machine_info(), "old_cap_s": args.old_cap, "baseline": args.baseline}
     with tempfile.TemporaryDirectory() as tmp:
-        old_dir = extract_baseline(Path(tmp))
-        print("scaling ...", file=sys.stderr, flush=True)
-        results["scaling"] = scaling(sizes, old_dir, args.old_cap, repeats)
-        print("reactive and tight ...", file=sys.stderr, flush=True)
-        results["strategies"] = strategies([n for n in STRATEGY_SIZES if n <= max(sizes)])
-        print("many lengths ...", file=sys.stderr, flush=True)
-        results["lengths"] = lengths(count, 200, old_dir)
-    print("crossover ...", file=sys.stderr, flush=True)
-    results["crossover"] = crossover(CROSSOVER_SIZES, 3 if args.quick else 7)
-    results["paper_repeats"] = 20 if args.quick else 200
-    print("paper terrains ...", file=sys.stderr, flush=True)
-    results["paper"] = paper_terrains(results["paper_repeats"])
+        old_dir = extract_baseline(Path(tmp), commit=args.baseline)
+        if "scaling" in parts:
+            print("scaling ...", file=sys.stderr, flush=True)
+            results["scaling"] = scaling(sizes, old_dir, args.old_cap, repeats)
+        if "strategies" in parts:
+            print("reactive and tight ...", file=sys.stderr, flush=True)
+            results["strategies"] = strategies([n for n in STRATEGY_SIZES if n <= max(sizes)])
+        if "lengths" in parts:
+            print("many lengths ...", file=sys.stderr, flush=True)
+            results["lengths"] = lengths(count, 200, old_dir)
+    if "models" in parts:
+        print("model options on long terrains ...", file=sys.stderr, flush=True)
+        results["model_repeats"] = repeats
+        results["models"] = models([n for n in MODEL_SIZES if n <= max(sizes)], repeats)
+    if "crossover" in parts:
+        print("crossover ...", file=sys.stderr, flush=True)
+        results["crossover"] = crossover(CROSSOVER_SIZES, 3 if args.quick else 7)
+    if "paper" in parts:
+        results["paper_repeats"] = 20 if args.quick else 200
+        print("paper terrains ...", file=sys.stderr, flush=True)
+        results["paper"] = paper_terrains(results["paper_repeats"], args.baseline)
     results["markdown"] = report(results)
     print(results["markdown"])
     if args.json:

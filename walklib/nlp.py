@@ -523,8 +523,10 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
             raise PlanError(f"the {end} mid-stance speed {speed!r} sqrt(gL) is below the "
                             f"optimizer's smallest, {MIN_MIDSTANCE_SPEED}", status="speed too low",
                             hint="use a walker with a higher mid-stance speed")
-    lbx, ubx, lbg, ubg = bounds(window, delta, walker)
-    if not walker.fixed_step_length:
+    if walker.fixed_step_length:  # bounds on the variables only (the paper's model: fast path)
+        lbx, ubx, lbg, ubg = lower_bounds(delta, walker), np.inf, 0.0, 0.0
+    else:
+        lbx, ubx, lbg, ubg = bounds(window, delta, walker)
         first = _height_changes(delta, walker)[0]
         low, high = steplength.speed_range(first, walker.alpha, walker.midstance_speed,
                                            walker.step_length_exponent, margin=0.0)
@@ -542,8 +544,8 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
         order = _step_by_step if _is_mapped(window, method) else _same
         with CASADI_LOCK, casadi_interrupts():
             solver = build(window, method, model=walker.model)
-            result = solver(x0=order(x0, n), p=p, lbx=order(lbx, n), ubx=order(ubx, n),
-                            lbg=lbg, ubg=ubg)
+            result = solver(x0=order(x0, n), p=p, lbx=order(lbx, n),
+                            ubx=ubx if np.isscalar(ubx) else order(ubx, n), lbg=lbg, ubg=ubg)
             stats = solver.stats()
             x = np.array(result["x"], dtype=float).ravel()
             del result, solver  # CasADi objects die while the lock is held

@@ -114,14 +114,16 @@ def angle_term(angle, pendulum="linear"):
     >>> round(float(angle_term(0.41)), 6), round(float(angle_term(0.41, "nonlinear")), 6)
     (0.1681, 0.165758)
     """
-    if check_pendulum(pendulum) == "linear":
+    if pendulum == "linear":  # the paper's model: the fast path, checked first
         return angle**2
+    check_pendulum(pendulum)
     return _exact.energy_angle_term(angle)
 
 
 def _stance_time(v, angle, pendulum):
-    if check_pendulum(pendulum) == "linear":
+    if pendulum == "linear":
         return _asinh(angle / v, v, angle)
+    check_pendulum(pendulum)
     return _exact.stance_time(v, angle)
 
 
@@ -139,6 +141,8 @@ def pre_transition_speed(v, delta, alpha, pendulum="linear"):
     >>> round(float(pre_transition_speed(0.44, 0.0, 0.41, "nonlinear")), 4)
     0.5995
     """
+    if pendulum == "linear":  # the paper's model, inline: the fast path of a re-simulation
+        return _sqrt(v**2 + (alpha - delta) ** 2, v, delta, alpha)
     return _sqrt(v**2 + angle_term(alpha - delta, pendulum), v, delta, alpha)
 
 
@@ -167,6 +171,8 @@ def midstance_speed_squared(v_plus, delta, alpha, pendulum="linear"):
     >>> round(float(midstance_speed_squared(0.6014149981501957, 0.0, 0.41)), 4)  # 0.44**2
     0.1936
     """
+    if pendulum == "linear":
+        return v_plus**2 - (alpha + delta) ** 2
     return v_plus**2 - angle_term(alpha + delta, pendulum)
 
 
@@ -181,8 +187,9 @@ def rise_threshold(delta, alpha, pendulum="linear"):
     >>> rise_threshold(0.0, 0.41), round(float(rise_threshold(0.0, 0.41, "nonlinear")), 4)
     (0.41, 0.4071)
     """
-    if check_pendulum(pendulum) == "linear":
+    if pendulum == "linear":
         return alpha + delta
+    check_pendulum(pendulum)
     half = (alpha + delta) / 2
     return 2 * _sin(half, half)
 
@@ -323,7 +330,7 @@ def _rise_to_midstance(v_plus, delta, alpha, pendulum="linear"):
     if lib is _CASADI:
         return _ca.sqrt(energy)
     # The walker reaches mid-stance only if it rises past the landing angle.
-    threshold = rise_threshold(delta, alpha, pendulum)
+    threshold = alpha + delta if pendulum == "linear" else rise_threshold(delta, alpha, pendulum)
     if lib is _MATH:
         # (energy >= 0 follows from v_plus > threshold up to rounding; never sqrt a negative)
         return math.sqrt(energy) if v_plus > threshold and energy > 0 else math.nan
@@ -425,4 +432,5 @@ def walk(v0, impulses, deltas, alpha, pendulum="linear", geometry=None) -> Walk:
         s = step(starts, impulses, step_deltas, angles, pendulum)
     if bad is not None and bad.any():
         s.next_midstance_speed[bad] = s.step_time[bad] = np.nan
-    return Walk(*s, alpha=np.broadcast_to(angles, deltas.shape), delta=step_deltas)
+    return Walk(*s, alpha=angles if bad is not None else np.full(deltas.size, alpha),
+                delta=step_deltas)
