@@ -27,7 +27,9 @@ def build_dir(tmp_path_factory) -> Path:
     if given:
         return Path(given)
     out = tmp_path_factory.mktemp("book")
-    env = {**os.environ, "MPLBACKEND": "Agg"}
+    # The reader's book: the full runs (not WALKLIB_SHORT_RUN), whatever backend the caller has.
+    env = {k: v for k, v in os.environ.items() if k != "WALKLIB_SHORT_RUN"}
+    env["MPLBACKEND"] = "Agg"
     proc = subprocess.run(["make", "--no-print-directory", "book", f"BOOK_OUT={out}"], cwd=ROOT,
                           env=env, capture_output=True, text=True, timeout=1800)
     log = (proc.stdout + proc.stderr)[-6000:]

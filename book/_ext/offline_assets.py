@@ -67,19 +67,21 @@ def _cache_dir(app) -> Path:
     return Path(app.confdir) / "_build" / ".assets"
 
 
-def fetch(asset: Asset, cache: Path) -> Path | None:
+class Unavailable(Exception):
+    """An asset that cannot be had here; the message says why, in a few words."""
+
+
+def fetch(asset: Asset, cache: Path) -> Path:
     """The unpacked ``folder`` of ``asset`` in ``cache``, fetched with ``npm pack`` if missing.
 
-    Returns None, after one line in the build log, when it cannot be had.
+    Raises :class:`Unavailable` when ``npm`` is absent or cannot fetch the package.
     """
     target = cache / asset.spec.replace("/", "+") / asset.folder
     if (target / asset.entry).is_file():
         return target
     npm = shutil.which("npm")
     if npm is None:
-        logger.info(f"offline assets: npm not found, so {asset.name} loads from the CDN "
-                    "(install Node.js/npm to read the book offline)")
-        return None
+        raise Unavailable("npm not found")
     cache.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=cache) as tmp:
         try:
@@ -87,11 +89,9 @@ def fetch(asset: Asset, cache: Path) -> Path | None:
                                  capture_output=True, text=True, timeout=300, check=True)
             tarball = Path(tmp) / json.loads(out.stdout)[0]["filename"]
         except (subprocess.SubprocessError, OSError, ValueError, KeyError, IndexError) as e:
-            reason = getattr(e, "stderr", None) or str(e)
-            logger.info(f"offline assets: npm could not fetch {asset.spec} "
-                        f"({reason.strip().splitlines()[-1] if reason.strip() else 'no reason given'}), "
-                        f"so {asset.name} loads from the CDN")
-            return None
+            reason = (getattr(e, "stderr", None) or str(e)).strip()
+            raise Unavailable(f"npm could not fetch {asset.spec}"
+                              + (f": {reason.splitlines()[-1]}" if reason else "")) from None
         unpacked = Path(tmp) / "unpacked"
         with tarfile.open(tarball) as tar:
             tar.extractall(unpacked, filter="data")
@@ -105,11 +105,16 @@ def fetch(asset: Asset, cache: Path) -> Path | None:
 
 
 def _prepare_assets(app, config) -> None:
-    app.walklib_assets = {}
+    app.walklib_assets, missing = {}, {}
     for asset in ASSETS.values():
-        folder = fetch(asset, _cache_dir(app))
-        if folder is not None:
-            app.walklib_assets[asset.name] = folder
+        try:
+            app.walklib_assets[asset.name] = fetch(asset, _cache_dir(app))
+        except Unavailable as e:
+            missing[asset.name] = str(e)
+    if missing:  # one line, whatever the number of assets
+        reasons = "; ".join(sorted(set(missing.values())))
+        logger.info(f"offline assets: {reasons}, so {', '.join(missing)} load from the CDN "
+                    "(install Node.js with npm to read the book without a network)")
     # Relative paths are joined to "_static/" by Sphinx; step out of it into vendor/.
     if "mathjax" in app.walklib_assets:
         config.mathjax_path = _local("mathjax")
