@@ -112,6 +112,15 @@ def test_plot_horizon_sweep_draws_the_table_and_one_line_per_horizon():
     assert corr.lines[1].get_ydata()[0] == 0.9
 
 
+def test_plot_horizon_sweep_colour_bar_ticks_whole_horizons():
+    table, plans = horizon_sweep("P", horizons=[2, 11, 21], return_plans=True, progress=False)
+    fig, axes = plt.subplots(2, 2, figsize=(8.4, 6.4), constrained_layout=True)
+    plot_horizon_sweep(table, plans, axes=axes)
+    bar = fig.axes[-1]  # the colour bar of the horizons, 2 to 21
+    ticks = [t for t in bar.get_yticks() if 2 <= t <= 21]
+    assert len(ticks) >= 3 and all(float(t).is_integer() for t in ticks), ticks
+
+
 def test_plot_horizon_sweep_without_plans_has_only_the_summary_panels():
     table = horizon_sweep("U", horizons=[2, 3], progress=False)
     axes = plot_horizon_sweep(table)

@@ -268,7 +268,7 @@ def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed"
     """
     n_panels = 2 if plans is None else 4
     if axes is None:
-        _, axes = plt.subplots(n_panels // 2, 2, figsize=(8.8, 3.2 * n_panels // 2), squeeze=False,
+        _, axes = plt.subplots(n_panels // 2, 2, figsize=(8.4, 3.2 * n_panels // 2), squeeze=False,
                                constrained_layout=True)
     axes = np.ravel(axes)
     full = None if plans is None else plans.get("full")
@@ -282,7 +282,10 @@ def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed"
                 _per_step(ax, full, column, x=x, color="0.55", linewidth=3, alpha=0.75, markersize=4,
                           zorder=5, label="full horizon", gid=FULL_HORIZON)
             ax.set_xlabel(X_LABELS[x])
-        axes[0].figure.colorbar(ScalarMappable(norm, HORIZON_CMAP), ax=list(axes[:2]), label="horizon $m$")
+        bar = axes[0].figure.colorbar(ScalarMappable(norm, HORIZON_CMAP), ax=list(axes[:2]),
+                                      label="horizon $m$")
+        bar.locator = MaxNLocator(integer=True)  # horizons are whole numbers of steps
+        bar.update_ticks()
     ref = None if full is None else full.total_work / len(full.steps)
     _vs_horizon(axes[-2], table, "work_per_step", ref, "full horizon")
     axes[-2].set_ylabel("work per step ($MgL$)")
