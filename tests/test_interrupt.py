@@ -73,3 +73,24 @@ def test_casadi_interrupt_is_translated_and_other_errors_pass():
         with casadi_interrupts():
             raise RuntimeError("something else")
     assert not is_interrupt(KeyError("KeyboardInterrupt"))
+
+
+def test_any_error_after_a_ctrl_c_seen_in_the_call_is_the_interrupt():
+    """A SIGINT that lands while CasADi converts a result for NumPy surfaces as a SystemError
+    ("DM.__array__ returned a result with an exception set"); it is still Ctrl-C, not an
+    internal error (seen under load in `walklib sweep`)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in `walklib`
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with casadi_interrupts():
+                try:
+                    signal.raise_signal(signal.SIGINT)   # the handler runs, as inside CasADi
+                except KeyboardInterrupt:
+                    pass                                 # ... and C code swallows it
+                raise SystemError("<function DM.__array__> returned a result with an exception "
+                                  "set")
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    with pytest.raises(SystemError):                 # without a Ctrl-C the error stays itself
+        with casadi_interrupts():
+            raise SystemError("something else")

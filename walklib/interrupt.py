@@ -60,7 +60,10 @@ def casadi_interrupts():
         previous = _signal.signal(_SIGINT, remember)
     try:
         yield
-    except RuntimeError as error:
+    except Exception as error:
+        # A Ctrl-C seen during the call explains whatever error came out of it: CasADi's
+        # RuntimeError, or e.g. a SystemError when the signal lands while CasADi hands a matrix
+        # to NumPy (DM.__array__ "returned a result with an exception set").
         if seen or is_interrupt(error):
             raise KeyboardInterrupt from None
         raise
