@@ -2,7 +2,10 @@
 import os
 from pathlib import Path
 
+import matplotlib
 import pytest
+
+matplotlib.use("Agg")  # tests draw off-screen, whatever MPLBACKEND says
 
 ROOT = Path(__file__).resolve().parents[1]
 # CI and these machines keep the data at ../shared (never committed into the project).
@@ -24,3 +27,11 @@ def data_dir() -> Path:
 @pytest.fixture(params=TERRAIN_NAMES)
 def terrain_name(request) -> str:
     return request.param
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """Figures made by a test are closed after it (the tests draw with the Agg backend)."""
+    yield
+    import matplotlib.pyplot as plt
+    plt.close("all")

@@ -1,23 +1,14 @@
 """Tests of walklib.plotting: the figures draw the numbers they claim to draw."""
 import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import Terrain, Walker, plan, stepmap  # noqa: E402
-from walklib.plotting import (plot_horizon_sweep, plot_plan, plot_stance, plot_step_map,  # noqa: E402
+from walklib import Terrain, Walker, plan, stepmap
+from walklib.plotting import (plot_horizon_sweep, plot_plan, plot_stance, plot_step_map,
                               plot_strategies, plot_terrain)
-from walklib.stance import stance_trajectory  # noqa: E402
-from walklib.sweep import horizon_sweep  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib.stance import stance_trajectory
+from walklib.sweep import horizon_sweep
 
 
 @pytest.fixture(scope="module")
@@ -130,10 +121,10 @@ def test_plot_horizon_sweep_without_plans_has_only_the_summary_panels():
 
 # --- human data (Darici & Kuo, kuo-lab/uneventerrainexperiment, CC BY 4.0) ---------------------
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from walklib.datasets import load_human  # noqa: E402
-from walklib.plotting import (human_speed_profile, plot_human_speeds, plot_human_subjects,  # noqa: E402
+from walklib.datasets import load_human
+from walklib.plotting import (human_speed_profile, plot_human_speeds, plot_human_subjects,
                               plot_human_terrains)
 
 
@@ -216,12 +207,12 @@ def test_plot_human_terrains_has_one_column_per_terrain_and_the_files_subject_co
 
 # --- the model against the human data (Figs 7-8) ----------------------------------------------
 
-from scipy import stats as st  # noqa: E402
+from scipy import stats as st
 
-from walklib import stats  # noqa: E402
-from walklib.datasets import human_matrix  # noqa: E402
-from walklib.likelihood import LikelihoodRatio, log_likelihood_ratio  # noqa: E402
-from walklib.plotting import (TERRAIN_COLORS, demeaned_speeds, mean_horizon_correlation,  # noqa: E402
+from walklib import stats
+from walklib.datasets import human_matrix
+from walklib.likelihood import log_likelihood_ratio
+from walklib.plotting import (TERRAIN_COLORS, demeaned_speeds, mean_horizon_correlation,
                               plot_correlation_bars, plot_fluctuation_scatter, plot_horizon_correlations,
                               plot_log_likelihood_null, plot_model_vs_human)
 
@@ -338,11 +329,11 @@ def test_plot_horizon_correlations_draws_every_terrain_and_the_mean():
 
 # --- the human-data chapters: Fig. 5 colours and layout, Fig. 7 grids, scaled Fig. 8A, misses ----
 
-from walklib.lowpass import moving_average, spectrum  # noqa: E402
-from walklib.plotting import (LEVEL_COLOR, plot_fluctuation_scatters, plot_low_pass,  # noqa: E402
+from walklib.lowpass import moving_average, spectrum
+from walklib.plotting import (LEVEL_COLOR, plot_fluctuation_scatters, plot_low_pass,
                               plot_model_vs_human_terrains, plot_step_residuals, scaled_fluctuations,
                               terrain_color)
-from walklib.residuals import step_residuals  # noqa: E402
+from walklib.residuals import step_residuals
 
 
 def _rgb(color):

@@ -1,23 +1,13 @@
 """The walker animation (walklib.plotting.animation) shows the model's own motion."""
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import TERRAIN_NAMES, plan  # noqa: E402
-from walklib.plotting.animation import (WalkerAnimation, plot_walker_poses,  # noqa: E402
+from walklib import TERRAIN_NAMES, plan
+from walklib.plotting.animation import (WalkerAnimation, plot_walker_poses,
                                         walker_poses)
-from walklib.plotting.transition import footfall_positions, ground_profile  # noqa: E402
-from walklib.stance import stance_trajectory  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib.plotting.transition import footfall_positions, ground_profile
+from walklib.stance import stance_trajectory
 
 
 @pytest.fixture(scope="module")

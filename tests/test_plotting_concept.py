@@ -1,21 +1,10 @@
 """The conceptual Fig. 1, drawn from the model: what it shows is the model's geometry and real plans."""
-import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import Terrain, Walker, plan  # noqa: E402
-from walklib.plotting.concept import (BLOCKS, footfall_positions, plot_concept,  # noqa: E402
+from walklib import Terrain, Walker, plan
+from walklib.plotting.concept import (BLOCKS, footfall_positions, plot_concept,
                                       plot_horizon_view, plot_planner_diagram, plot_trajectories)
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
 
 
 def _line(ax, gid):

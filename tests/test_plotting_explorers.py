@@ -1,17 +1,13 @@
 """The explorers' figures (walklib.plotting.explorers): what is drawn is the plan's data."""
-import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import Walker, plan  # noqa: E402
-from walklib.plotting import TERRAIN_COLORS  # noqa: E402
-from walklib.plotting.explorers import (PLAN_COLUMNS, SWEEP_SPEED, line,  # noqa: E402
+from walklib import Walker, plan
+from walklib.plotting import TERRAIN_COLORS
+from walklib.plotting.explorers import (PLAN_COLUMNS, SWEEP_SPEED, line,
                                         plot_horizon_explorer, plot_plan_panels,
                                         update_horizon_explorer, update_plan_panels)
-from walklib.sweep import horizon_sweep  # noqa: E402
+from walklib.sweep import horizon_sweep
 
 
 def test_plan_panels_draw_the_plan_and_the_nominal_gait():

@@ -1,20 +1,9 @@
 """Finite horizons on every terrain, and persistence: the drawn data are the sweeps' and the decay's."""
 import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib.horizon_thresholds import carried_energy, terrain_sweeps  # noqa: E402
-from walklib.plotting import TERRAIN_COLORS, plot_carried_energy, plot_horizon_terrains  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib.horizon_thresholds import carried_energy, terrain_sweeps
+from walklib.plotting import TERRAIN_COLORS, plot_carried_energy, plot_horizon_terrains
 
 
 def test_horizon_terrains_draws_every_terrain_in_its_colour():

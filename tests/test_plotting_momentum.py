@@ -1,22 +1,10 @@
 """Figures of momentum persistence (walklib.plotting.momentum) draw the persistence numbers."""
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import plan  # noqa: E402
-from walklib.persistence import persistence  # noqa: E402
-from walklib.plotting.colors import terrain_color  # noqa: E402
-from walklib.plotting.momentum import plot_persistence, plot_speed_deficit  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib import plan
+from walklib.persistence import persistence
+from walklib.plotting.colors import terrain_color
+from walklib.plotting.momentum import plot_persistence, plot_speed_deficit
 
 
 def _lines(ax, gid):

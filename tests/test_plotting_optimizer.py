@@ -1,23 +1,13 @@
 """Figures of the optimizer chapter: Fig. 2D and Fig. 4 against time, and the constraint Jacobian."""
+import casadi as ca
 import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import casadi as ca  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import nlp, plan, stepmap  # noqa: E402
-from walklib.plotting import (constraint_jacobian_pattern, plot_constraint_sparsity,  # noqa: E402
+from walklib import nlp, plan, stepmap
+from walklib.plotting import (constraint_jacobian_pattern, plot_constraint_sparsity,
                               plot_horizon_sweep, plot_strategies, step_positions)
-from walklib.sweep import horizon_sweep  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib.sweep import horizon_sweep
 
 
 @pytest.fixture(scope="module")

@@ -1,25 +1,15 @@
 """Fig. 3 with terrain strips, and the parameter-study inset: the drawn data are the plans'."""
 import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import TERRAIN_NAMES, plan  # noqa: E402
-from walklib.parameter_study import parameter_study  # noqa: E402
-from walklib.plotting import TERRAIN_COLORS  # noqa: E402
-from walklib.plotting.terrains import (plot_parameter_study, plot_prediction,  # noqa: E402
+from walklib import TERRAIN_NAMES, plan
+from walklib.parameter_study import parameter_study
+from walklib.plotting import TERRAIN_COLORS
+from walklib.plotting.terrains import (plot_parameter_study, plot_prediction,
                                        plot_terrain_predictions, prediction_limits, strip_limits,
                                        terrain_strip)
-from walklib.timeline import footfall_times, midstance_times, walk_interval  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib.timeline import footfall_times, midstance_times, walk_interval
 
 
 @pytest.fixture(scope="module")

@@ -1,28 +1,17 @@
 """Figures of the transition (walklib.plotting.transition) draw what they claim, to scale."""
-import matplotlib
+import numpy as np
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import Terrain, Walker, plan, stepmap  # noqa: E402
-from walklib.persistence import persistence  # noqa: E402
-from walklib.plotting.transition import (cobweb_points, footfall_positions,  # noqa: E402
+from walklib import Terrain, Walker, plan, stepmap
+from walklib.persistence import persistence
+from walklib.plotting.transition import (cobweb_points, footfall_positions,
                                          model_geometry, plot_cobweb, plot_model, plot_step_outcomes,
                                          plot_task, plot_transition_velocities)
-from walklib.stance import stance_trajectory  # noqa: E402
-from walklib.terrain import HEIGHT_UNIT  # noqa: E402
-from walklib.transition import transition_vectors  # noqa: E402
+from walklib.stance import stance_trajectory
+from walklib.terrain import HEIGHT_UNIT
+from walklib.transition import transition_vectors
 
 W = Walker()
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
 
 
 def _line(ax, gid):

@@ -3,22 +3,12 @@
 Data: O. Darici and A. D. Kuo, kuo-lab/uneventerrainexperiment (CC BY 4.0).
 """
 import matplotlib
+import numpy as np
+import pytest
+from matplotlib.container import BarContainer, ErrorbarContainer
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from matplotlib.container import BarContainer, ErrorbarContainer  # noqa: E402
-
-from walklib.plotting import LEVEL_COLOR, plot_fig6, plot_fig6_panel, terrain_color  # noqa: E402
-from walklib.walkstats import FIG6_NAMES, FIG6_PANELS, fig6_panel  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib.plotting import LEVEL_COLOR, plot_fig6, plot_fig6_panel, terrain_color
+from walklib.walkstats import FIG6_NAMES, FIG6_PANELS, fig6_panel
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..lowpass import moving_average, spectrum
 from ._common import axes_or_new, mark_first_uneven
-from .colors import LEVEL_COLOR, TERRAIN_COLORS, terrain_color
+from .colors import TERRAIN_COLORS, terrain_color
 
 
 def demeaned_speeds(model, speeds):

@@ -25,7 +25,7 @@ from matplotlib.ticker import MaxNLocator
 from .. import stepmap
 from ..timeline import footfall_times, midstance_times
 from ..walker import Walker
-from ._common import FIRST_UNEVEN, axes_or_new, mark_first_uneven
+from ._common import axes_or_new, mark_first_uneven
 
 #: Axis labels (with units) of the per-step columns of a plan.
 LABELS = {
