@@ -2,7 +2,6 @@
 import doctest
 import importlib
 import pkgutil
-import sys
 
 import matplotlib.pyplot as plt
 import pytest
@@ -10,14 +9,6 @@ import pytest
 import walklib
 
 MODULES = sorted(m.name for m in pkgutil.walk_packages(walklib.__path__, "walklib.") if m.name != "walklib.__main__")
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    """The plotting examples draw figures; close them so later tests start with none open."""
-    yield
-    if "matplotlib.pyplot" in sys.modules:
-        sys.modules["matplotlib.pyplot"].close("all")
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -1,24 +1,14 @@
 """Tests of walklib.plotting.beyond: the chapter's figures draw the numbers they claim to draw."""
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import pytest
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-import pytest  # noqa: E402
-
-from walklib import Walker, plan  # noqa: E402
-from walklib.linearization import small_angle_error  # noqa: E402
-from walklib.plotting import (TERRAIN_COLORS, plot_paired_bars, plot_plan_pairs,  # noqa: E402
+from walklib import Walker, plan
+from walklib.linearization import small_angle_error
+from walklib.plotting import (TERRAIN_COLORS, plot_paired_bars, plot_plan_pairs,
                               plot_small_angle_error, plot_work_difference)
-from walklib.plotting.model import LABELS  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
+from walklib.plotting.model import LABELS
 
 
 def _data_lines(ax):
