@@ -70,3 +70,22 @@ def test_the_models_of_the_walker_have_their_own_solvers(small_cache):
     for got, expected in zip(shared, fresh):
         assert np.array_equal(got, expected)
     assert not np.allclose(shared[0], shared[1]) and not np.allclose(shared[0], shared[2])
+
+
+def test_reading_the_size_waits_for_a_thread_that_changes_the_cache():
+    """cache.steps sums over the entries; another thread storing or dropping one meanwhile (it holds
+    CASADI_LOCK in get()) would break the sum ("OrderedDict mutated during iteration"), so reading
+    the size waits for the lock too."""
+    import threading
+
+    from walklib.solvercache import CASADI_LOCK
+    cache = SolverCache()
+    cache.get("a", 10, object)
+    read = []
+    with CASADI_LOCK:  # as a thread inside get() holds it
+        reader = threading.Thread(target=lambda: read.append((cache.steps, len(cache))))
+        reader.start()
+        reader.join(0.2)
+        assert reader.is_alive() and read == []
+    reader.join(10)
+    assert read == [(10, 1)]

@@ -115,7 +115,8 @@ class SolverCache:
     @property
     def steps(self) -> int:
         """Steps held, summed over the entries."""
-        return sum(steps for steps, _ in self._entries.values())
+        with CASADI_LOCK:  # another thread may be adding or dropping an entry
+            return sum(steps for steps, _ in self._entries.values())
 
     def keys(self) -> list:
         """The keys, least recently used first."""
@@ -123,7 +124,8 @@ class SolverCache:
             return list(self._entries)
 
     def __len__(self) -> int:
-        return len(self._entries)
+        with CASADI_LOCK:
+            return len(self._entries)
 
     def clear(self) -> None:
         """Drop every solver (and give the memory back to the operating system)."""
