@@ -46,6 +46,8 @@ import math
 
 import numpy as np
 
+from .backends import all_floats as _floats, is_symbolic as _is_symbolic
+
 try:
     import casadi as _ca
 except ImportError:  # pragma: no cover
@@ -53,14 +55,6 @@ except ImportError:  # pragma: no cover
 
 #: Carlson duplication steps in :func:`carlson_rf` (chosen by the accuracy test above).
 DUPLICATIONS = 6
-
-
-def _is_symbolic(*args) -> bool:
-    return _ca is not None and any(isinstance(a, (_ca.SX, _ca.MX, _ca.DM)) for a in args)
-
-
-def _floats(*args) -> bool:
-    return all(isinstance(a, float) for a in args)  # Python floats and NumPy float64 scalars
 
 
 def _sqrt(x, *like):

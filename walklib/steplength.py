@@ -43,6 +43,8 @@ import math
 
 import numpy as np
 
+from .backends import all_floats as _floats, is_symbolic as _is_symbolic
+
 try:
     import casadi as _ca
 except ImportError:  # pragma: no cover
@@ -52,14 +54,6 @@ except ImportError:  # pragma: no cover
 PREFERRED_EXPONENT = 0.42
 #: The largest half inter-leg angle a step may take (legs at most 90 degrees apart), rad.
 MAX_ALPHA = math.pi / 4
-
-
-def _is_symbolic(*args) -> bool:
-    return _ca is not None and any(isinstance(a, (_ca.SX, _ca.MX, _ca.DM)) for a in args)
-
-
-def _floats(*args) -> bool:
-    return all(isinstance(a, float) for a in args)  # Python floats and NumPy float64 scalars
 
 
 def step_alpha(v, alpha, nominal_speed, exponent):

@@ -29,45 +29,17 @@ One *step* runs from one mid-stance (stance leg vertical) to the next:
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
 
 from . import pendulum as _exact
+# The three ways to evaluate a formula (Python floats, NumPy arrays, CasADi symbols): the
+# formulas below are written once for all three (walklib.backends).
+from .backends import CASADI as _CASADI, MATH as _MATH, is_symbolic as _is_symbolic, lib as _lib
 
 #: The two stance models: the paper's linearized pendulum and the exact one.
 PENDULUMS = ("linear", "nonlinear")
-
-try:  # CasADi is a hard dependency of walklib, but keep the map importable without it.
-    import casadi as _ca
-except ImportError:  # pragma: no cover
-    _ca = None
-
-
-_CA_TYPES = (_ca.SX, _ca.MX, _ca.DM) if _ca is not None else ()
-# The three ways to evaluate a formula: Python floats (the fast path for a walk re-simulated
-# step by step), NumPy arrays, CasADi symbols. The formulas below are written once for all three.
-_MATH = SimpleNamespace(sqrt=math.sqrt, asinh=math.asinh, cos=math.cos, sin=math.sin)
-_NUMPY = SimpleNamespace(sqrt=np.sqrt, asinh=np.arcsinh, cos=np.cos, sin=np.sin)
-_CASADI = SimpleNamespace(sqrt=_ca.sqrt, asinh=_ca.asinh, cos=_ca.cos, sin=_ca.sin) if _ca else None
-
-
-def _lib(*args):
-    """math for plain Python floats and ints, CasADi if any argument is symbolic, else NumPy."""
-    lib = _MATH
-    for a in args:
-        kind = type(a)
-        if kind is float or kind is int:
-            continue
-        if isinstance(a, _CA_TYPES):
-            return _CASADI
-        lib = _NUMPY
-    return lib
-
-
-def _is_symbolic(*args) -> bool:
-    return _lib(*args) is _CASADI
 
 
 def _sqrt(x, *like):
@@ -328,7 +300,7 @@ def _rise_to_midstance(v_plus, delta, alpha, pendulum="linear"):
     energy = midstance_speed_squared(v_plus, delta, alpha, pendulum)
     lib = _lib(v_plus, delta, alpha)
     if lib is _CASADI:
-        return _ca.sqrt(energy)
+        return lib.sqrt(energy)
     # The walker reaches mid-stance only if it rises past the landing angle.
     threshold = alpha + delta if pendulum == "linear" else rise_threshold(delta, alpha, pendulum)
     if lib is _MATH:
