@@ -114,3 +114,26 @@ def test_potential_energy_ratio_is_linear_over_true_height():
 def test_a_failing_plan_propagates_from_compare():
     with pytest.raises(PlanError):
         compare_pendulums("P", strategy="none")   # falls back on the Pyramid, either model
+
+
+@pytest.mark.parametrize("name", ["level", "X"])
+def test_only_the_seven_uneven_profiles_scale(name):
+    """The paper's alias resolves as in Terrain.named; level ground has no height unit to scale."""
+    assert scaled_terrain("DUD", HEIGHT_UNIT).heights == Terrain.named("D&UD").heights
+    assert height_limit("DUD", Walker()) == height_limit("D&UD", Walker())
+    for f in (lambda: height_limit(name, Walker()), lambda: scaled_terrain(name, 0.1)):
+        with pytest.raises(ValueError, match=f"unknown terrain profile '{name}': choose one of U, D"):
+            f()
+
+
+def test_a_sweep_marks_only_unwalkable_or_unplannable_cases(monkeypatch):
+    """Infeasible cases become NaN rows; any other error (a bug) is raised, not hidden as a NaN."""
+    from walklib import linearization
+
+    def broken(terrain, walkers):
+        raise ValueError("a bug, not an infeasible terrain")
+
+    monkeypatch.setattr(linearization, "compare_pendulums", broken)
+    with pytest.raises(ValueError, match="a bug"):
+        height_sweep("U", [0.075])
+    assert not height_sweep("U", [0.4]).feasible.any()     # beyond alpha: marked before planning

@@ -104,3 +104,10 @@ def test_the_nominal_condition_is_the_paper_walker():
     # Walker.from_si(1.5, 1, 0.7975) is the authors' nominal gait: alpha 0.4102 vs the paper's 0.41
     assert p.walker.alpha == pytest.approx(Walker().alpha, abs=1e-3)
     assert np.corrcoef(p.steps.midstance_speed, reference.steps.midstance_speed)[0, 1] > 0.9999
+
+
+def test_bad_profiles_and_terrains_are_named():
+    with pytest.raises(ValueError, match="must be finite numbers, got NaN"):
+        scale([0.4, np.nan, 0.5])
+    with pytest.raises(TypeError, match="terrain must be a walklib.Terrain or the name"):
+        parameter_study(terrain=[0.05, 0.1])

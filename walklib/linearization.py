@@ -30,12 +30,13 @@ import numpy as np
 import pandas as pd
 
 from .errors import PlanError
+from .parameter_study import NOMINAL_SPEED, NOMINAL_STEP
 from .plan import plan
-from .terrain import HEIGHT_UNIT, PROFILES, TERRAIN_NAMES, Terrain
+from .terrain import ALIASES, HEIGHT_UNIT, PROFILES, TERRAIN_NAMES, Terrain, profile_heights
 from .walker import Walker
 
 #: The authors' nominal gait (modelNominalVals.mat): speed (m/s), step length (m), leg length (m).
-NOMINAL_GAIT = {"speed": 1.5, "step_length": 0.7975, "leg_length": 1.0}
+NOMINAL_GAIT = {"speed": NOMINAL_SPEED, "step_length": NOMINAL_STEP, "leg_length": 1.0}
 
 COMPARISON_COLUMNS = ("work_linear", "work_exact", "work_difference_percent", "work_change_linear",
                       "work_change_exact", "extra_work_ratio", "speed_correlation")
@@ -129,12 +130,18 @@ def scaled_terrain(name: str, height_unit: float) -> Terrain:
     >>> scaled_terrain("UD", 0.15).heights[6:8]
     (0.15, 0.0)
     """
-    key = {"DUD": "D&UD"}.get(name, name)
-    if key not in PROFILES or key == "level":
+    key = _uneven_profile(name)
+    return Terrain.from_heights(profile_heights(key, height_unit), name=key)
+
+
+def _uneven_profile(name: str) -> str:
+    """The profile key of one of the paper's seven uneven terrains; ValueError for anything else."""
+    key = ALIASES.get(name, name) if isinstance(name, str) else name
+    if key not in TERRAIN_NAMES:
         raise ValueError(f"unknown terrain profile {name!r}: choose one of "
-                         f"{', '.join(TERRAIN_NAMES)}.")
-    changes = np.asarray([float(c) for c in PROFILES[key]])
-    return Terrain.from_heights(np.cumsum(changes) * height_unit, name=key)
+                         f"{', '.join(TERRAIN_NAMES)} (level ground has no height changes to "
+                         "scale).")
+    return key
 
 
 def height_limit(name: str, walker: Walker) -> float:
@@ -148,8 +155,7 @@ def height_limit(name: str, walker: Walker) -> float:
     >>> round(height_limit("U", Walker()), 4)          # S sin(alpha) = 2 sin(alpha)**2
     0.3178
     """
-    key = {"DUD": "D&UD"}.get(name, name)
-    largest = max(abs(float(c)) for c in PROFILES[key])
+    largest = max(abs(float(c)) for c in PROFILES[_uneven_profile(name)])
     return walker.step_length * math.sin(walker.alpha) / largest
 
 
@@ -221,14 +227,25 @@ def _sweep(column: str, values, case) -> pd.DataFrame:
     rows = []
     for x in values:
         terrain, walkers = case(float(x))
-        try:
-            row = compare_pendulums(terrain, walkers)
-            row.pop("plans")
-            row["feasible"] = True
-        except (PlanError, ValueError):  # no plan, or a landing angle beyond alpha
-            row = dict.fromkeys(COMPARISON_COLUMNS, math.nan) | {"feasible": False}
+        row = dict.fromkeys(COMPARISON_COLUMNS, math.nan) | {"feasible": False}
+        if all(_walkable(terrain, w) for w in walkers):
+            try:
+                row = compare_pendulums(terrain, walkers)
+                row.pop("plans")
+                row["feasible"] = True
+            except PlanError:  # no plan (e.g. infeasible); any other error is a real one
+                pass
         rows.append({column: float(x), **row})
     return pd.DataFrame(rows, columns=[column, *COMPARISON_COLUMNS, "feasible"])
+
+
+def _walkable(terrain: Terrain, walker: Walker) -> bool:
+    """Whether every landing angle of ``terrain`` stays below the walker's ``alpha`` (eq 2)."""
+    try:
+        terrain.deltas(walker)
+    except ValueError:
+        return False
+    return True
 
 
 def first_exceeding(x, y, level: float = 1.0) -> float:

@@ -40,7 +40,8 @@ import numpy as np
 import pandas as pd
 
 from .errors import PlanError
-from .plan import plan
+from .plan import as_terrain, plan
+from .steplength import PREFERRED_EXPONENT  # paper Methods: "approximately v^0.42"
 from .terrain import Terrain
 from .units import GRAVITY, to_si_speed
 from .walker import Walker
@@ -51,8 +52,6 @@ SPEEDS = (1.0, 1.25, 1.5)
 SHORT_STEP, LONG_STEP = 0.59, 0.96
 #: Nominal step length (m) for L = 1 m at 1.5 m/s: the authors' modelNominalVals (paper text: 0.79 m).
 NOMINAL_STEP, NOMINAL_SPEED = 0.7975, 1.5
-#: Exponent of the human preferred step length against speed (paper Methods: "approximately v^0.42").
-PREFERRED_EXPONENT = 0.42
 #: The four step-length conditions: three fixed lengths (m) and the preferred relationship.
 STEP_LENGTHS = (SHORT_STEP, NOMINAL_STEP, LONG_STEP, "preferred")
 
@@ -91,8 +90,10 @@ def scale(trajectory) -> np.ndarray:
     [-1.2247, 0.0, 1.2247]
     """
     x = np.asarray(trajectory, dtype=float)
+    if not np.all(np.isfinite(x)):
+        raise ValueError("a speed profile to scale must be finite numbers, got NaN or infinity.")
     sd = x.std()
-    if not np.isfinite(sd) or sd <= 1e-12 * max(1.0, float(np.abs(x).max())):
+    if sd <= 1e-12 * max(1.0, float(np.abs(x).max())):
         raise ValueError("a constant speed profile has no fluctuation to scale (level ground?).")
     return (x - x.mean()) / sd
 
@@ -185,8 +186,7 @@ def parameter_study(terrain: Terrain | str = "P", speeds=SPEEDS, step_lengths=ST
     >>> round(study.similarity, 6)
     1.0
     """
-    if isinstance(terrain, str):
-        terrain = Terrain.named(terrain)
+    terrain = as_terrain(terrain)
     grid = list(itertools.product(speeds, step_lengths))
     if len(grid) < 2:
         raise ValueError("a parameter study needs at least two conditions (speeds x step lengths).")

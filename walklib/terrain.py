@@ -96,15 +96,7 @@ class Terrain:
         >>> [len(Terrain.named(n)) for n in ("level", "U", "UD", "D&UD", "P", "C1")]
         [13, 13, 14, 16, 21, 28]
         """
-        if not isinstance(name, str):
-            raise TypeError(f"a terrain name must be a string such as 'P', got {name!r} of type "
-                            f"{type(name).__name__}; for your own heights use "
-                            "Terrain.from_heights([...]).")
-        key = ALIASES.get(name, name)
-        if key not in PROFILES:
-            known = ", ".join(list(PROFILES) + list(ALIASES))
-            raise ValueError(f"unknown terrain {name!r}: choose one of {known}, or give heights.")
-        return _named(key, validation.whole(pad, "pad", minimum=0, what="level steps"))
+        return _named(profile_key(name), validation.whole(pad, "pad", minimum=0, what="level steps"))
 
     @classmethod
     def from_heights(cls, heights, pad: int = PAD, name: str = "custom") -> "Terrain":
@@ -200,12 +192,49 @@ class Terrain:
         return f"Terrain({self.name!r}, steps={len(self)}, pad={self.pad})"
 
 
+def profile_key(name: str) -> str:
+    """The key in :data:`PROFILES` of one of the paper's terrain names (aliases resolved).
+
+    Examples
+    --------
+    >>> profile_key("DUD"), profile_key("C1")
+    ('D&UD', 'C1')
+    >>> profile_key("X")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown terrain 'X': choose one of level, U, D, UD, D&UD, P, C1, C2, DUD, or give
+    heights.
+    """
+    if not isinstance(name, str):
+        raise TypeError(f"a terrain name must be a string such as 'P', got {name!r} of type "
+                        f"{type(name).__name__}; for your own heights use "
+                        "Terrain.from_heights([...]).")
+    key = ALIASES.get(name, name)
+    if key not in PROFILES:
+        known = ", ".join(list(PROFILES) + list(ALIASES))
+        raise ValueError(f"unknown terrain {name!r}: choose one of {known}, or give heights.")
+    return key
+
+
+def profile_heights(name: str, height_unit: float = HEIGHT_UNIT) -> np.ndarray:
+    """Absolute heights (L) of a paper terrain's uneven footfalls, with ``height_unit`` (L) per unit.
+
+    The profile's height changes (:data:`PROFILES`) summed footfall by footfall; "level" is one
+    footfall at height 0. With the default unit these are the heights of :meth:`Terrain.named`.
+
+    Examples
+    --------
+    >>> profile_heights("UD").tolist(), profile_heights("UD", 0.15).tolist()
+    ([0.075, 0.0], [0.15, 0.0])
+    """
+    changes = PROFILES[profile_key(name)] or (0,)
+    return np.cumsum([float(c) for c in changes]) * height_unit
+
+
 @functools.lru_cache(maxsize=64)
 def _named(key: str, pad: int) -> Terrain:
     """The paper's terrain ``key`` (terrains are immutable, so each is made once)."""
-    changes = PROFILES[key] or (0,)
-    heights = np.cumsum([float(c) for c in changes]) * HEIGHT_UNIT
-    return Terrain._padded(key, heights, pad)
+    return Terrain._padded(key, profile_heights(key), pad)
 
 
 def _as_heights(heights, name) -> np.ndarray:
