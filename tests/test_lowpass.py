@@ -45,3 +45,9 @@ def test_roughness_is_scale_free_and_orders_smooth_below_noisy():
     assert roughness(10 * noise + 3) == pytest.approx(roughness(noise))
     assert roughness(moving_average(noise)) < roughness(noise) < roughness((-1.0) ** np.arange(50))
     assert high_frequency_fraction(moving_average(noise)) < high_frequency_fraction(noise)
+
+
+@pytest.mark.parametrize("x", [[0.44] * 5, [0.1, 0.1, 0.1], [0.5], [0.4, np.nan, 0.5]])
+def test_roughness_of_a_sequence_without_fluctuation_is_an_error_not_nan(x):
+    with pytest.raises(ValueError, match="roughness needs at least 2 finite values that are not all equal"):
+        roughness(x)

@@ -432,3 +432,24 @@ def test_mean_reaches_92_percent_between_6_and_8(horizons):
 def test_longest_horizon_is_full(horizons):
     for r in horizons.values():
         assert math.isclose(r.iloc[-1], r.attrs["full"], abs_tol=1e-6)
+
+
+def test_a_subset_of_subjects_is_that_subjects_own_correlation():
+    speeds, _ = human_matrix("U")
+    model = stats.model_speeds("U")
+    own = st.pearsonr(model - model.mean(), speeds[:, 2] - speeds[:, 2].mean())
+    one = stats.model_human_correlation("U", subjects=[3])
+    assert one.n == len(model) and one.rho == pytest.approx(own.statistic, rel=1e-12)
+    assert stats.model_human_correlation("U", subjects=np.array([3])) == one   # NumPy numbers too
+
+
+@pytest.mark.parametrize("subjects,error,message", [
+    ([3, 3], ValueError, "distinct subject numbers 1 to 12"),    # would count subject 3 twice
+    ([], ValueError, "distinct subject numbers 1 to 12"),
+    ("13", TypeError, r"e\.g\. subjects=\[3\], got '13'"),        # not subjects 1 and 3
+    ([3.5], ValueError, "a subject number must be a whole number >= 1, got 3.5"),
+    ([13], ValueError, "a subject number must be a whole number <= 12, got 13"),
+])
+def test_bad_subjects_are_refused(subjects, error, message):
+    with pytest.raises(error, match=message):
+        stats.model_human_correlation("U", subjects=subjects)

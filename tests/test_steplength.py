@@ -163,3 +163,16 @@ def test_stance_trajectory_with_varying_steps(pendulum):
     assert np.allclose(falls.com_y.to_numpy(), rises.com_y.to_numpy(), atol=1e-9)
     assert np.allclose(ends.speed, p.steps.midstance_speed, atol=1e-9)
     assert traj.t.iloc[-1] == pytest.approx(p.total_time, abs=1e-9)
+
+
+def test_solve_refuses_a_start_speed_whose_first_step_would_be_too_long():
+    """Above speed_range's upper end alpha_k would pass pi/4: the message says so, not 'too short'."""
+    from walklib import nlp
+    w = Walker(step_length_exponent=BETA)
+    high = steplength.speed_range(0.0, w.alpha, w.midstance_speed, BETA, margin=0)[1]
+    assert steplength.step_alpha(high, w.alpha, w.midstance_speed, BETA) == pytest.approx(np.pi / 4)
+    with pytest.raises(PlanError, match=r"at mid-stance speed 5\.000 the first step would be longer "
+                                        rf"than the legs allow .* from mid-stance speed {high:.3f} on") as e:
+        nlp.solve(nlp.Window(2), np.zeros(2), w, v0=5.0, v_end=w.midstance_speed,
+                  time_budget=2 * w.step_time)
+    assert e.value.status == "step too long"

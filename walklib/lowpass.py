@@ -56,6 +56,9 @@ def roughness(x) -> float:
     (2.0, 0.061)
     """
     x = np.asarray(x, float)
+    if x.size < 2 or not np.all(np.isfinite(x)) or np.ptp(x) == 0:
+        raise ValueError("roughness needs at least 2 finite values that are not all equal (a "
+                         "constant sequence has no fluctuation to measure).")
     return float(np.mean(np.diff(x) ** 2) / (2.0 * np.var(x)))
 
 

@@ -511,7 +511,7 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
     PlanError
         If neither solver converges; carries the last solver status and a hint.
         With a speed-dependent step length, also if the start speed ``v0`` makes the
-        first step too short for its height change.
+        first step too short for its height change, or longer than the legs allow.
     """
     n = window.n
     delta = np.asarray(delta, dtype=float)
@@ -520,7 +520,8 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
                          f"got shape {delta.shape}.")
     for end, speed in (("start", v0), ("end", v_end)):
         if not speed >= MIN_MIDSTANCE_SPEED:
-            raise PlanError(f"the {end} mid-stance speed {speed!r} sqrt(gL) is below the "
+            what = "is below" if speed < MIN_MIDSTANCE_SPEED else "is not a number at or above"
+            raise PlanError(f"the {end} mid-stance speed {speed!r} sqrt(gL) {what} the "
                             f"optimizer's smallest, {MIN_MIDSTANCE_SPEED}", status="speed too low",
                             hint="use a walker with a higher mid-stance speed")
     if walker.fixed_step_length:  # bounds on the variables only (the paper's model: fast path)
@@ -530,10 +531,14 @@ def solve(window: Window, delta, walker, v0: float, v_end: float, time_budget: f
         first = _height_changes(delta, walker)[0]
         low, high = steplength.speed_range(first, walker.alpha, walker.midstance_speed,
                                            walker.step_length_exponent, margin=0.0)
-        if not low < v0 < high:
+        if not v0 > low:
             raise PlanError(f"at mid-stance speed {v0:.3f} the first step's length cannot take "
                             f"its height change of {first:+.3f} L", status="step too short",
                             hint="a larger start speed or smaller height changes")
+        if not v0 < high:
+            raise PlanError(f"at mid-stance speed {v0:.3f} the first step would be longer than "
+                            f"the legs allow (its alpha_k reaches pi/4 from mid-stance speed "
+                            f"{high:.3f} on)", status="step too long", hint="a smaller start speed")
     x0 = initial_guess(n, walker) if x0 is None else np.asarray(x0, dtype=float)
     x0 = np.maximum(x0, lbx + 1e-9)
     if not walker.fixed_step_length:

@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats as st
 
+from . import validation
 from .datasets import human_matrix
 from .plan import plan
 from .walkstats import *  # noqa: F401,F403  (walking statistics, Fig. 6)
@@ -127,12 +128,7 @@ def model_human_correlation(terrain: str, model=None, subjects=None) -> Correlat
     """
     speeds, _ = human_matrix(terrain)
     if subjects is not None:
-        count = speeds.shape[1]
-        picked = [int(s) for s in subjects]
-        if not picked or any(not 1 <= s <= count for s in picked):
-            raise ValueError(f"subjects must be numbers 1 to {count} for terrain {terrain}, "
-                             f"got {list(subjects)!r}.")
-        speeds = speeds[:, [s - 1 for s in picked]]
+        speeds = speeds[:, [s - 1 for s in _subject_numbers(subjects, speeds.shape[1], terrain)]]
     model = model_speeds(terrain) if model is None else np.asarray(model, float)
     if len(model) != len(speeds):
         raise ValueError(f"model has {len(model)} steps, the human data of {terrain} {len(speeds)}.")
@@ -146,6 +142,17 @@ def _aligned(terrain: str, reference: str):
     b, ib = human_matrix(reference)
     common = np.intersect1d(ia, ib)
     return a[np.searchsorted(ia, common)], b[np.searchsorted(ib, common)]
+
+
+def _subject_numbers(subjects, count: int, terrain: str) -> list[int]:
+    """Distinct subject numbers 1..count (a subject counted twice would double its pairs)."""
+    what = f"subjects must be a list of distinct subject numbers 1 to {count} for terrain {terrain}"
+    if isinstance(subjects, (str, bytes)) or not np.iterable(subjects):
+        raise TypeError(f"{what}, e.g. subjects=[3], got {subjects!r}.")
+    picked = [validation.whole(s, "a subject number", minimum=1, maximum=count) for s in subjects]
+    if not picked or len(set(picked)) != len(picked):
+        raise ValueError(f"{what}, got {list(subjects)!r}.")
+    return picked
 
 
 def inter_subject_correlation(terrain: str, reference: str | None = None,
