@@ -1,4 +1,4 @@
-"""The three kinds of numbers the model's formulas run on: Python floats, NumPy arrays, CasADi symbols.
+"""The three kinds of numbers the model's formulas run on: floats, NumPy arrays, CasADi symbols.
 
 The step map (:mod:`walklib.stepmap`), the exact pendulum's stance times
 (:mod:`walklib.pendulum`) and the speed-dependent step length (:mod:`walklib.steplength`)
@@ -6,14 +6,6 @@ are each written once for all three: :mod:`math` on Python floats (the fast path
 walk re-simulated one step at a time, about 10x faster than NumPy on scalars), NumPy on
 arrays, CasADi on symbols (the optimizer's expression graphs). The functions here tell
 which applies.
-
-Examples
---------
->>> import casadi as ca, numpy as np
->>> lib(0.44, 0.41) is MATH, lib(np.zeros(3), 0.41) is NUMPY, lib(ca.SX.sym("v"), 0.41) is CASADI
-(True, True, True)
->>> is_symbolic(0.44, ca.SX.sym("v")), all_floats(0.44, np.float64(0.41)), all_floats(0.44, 1)
-(True, True, False)
 """
 from __future__ import annotations
 
@@ -38,7 +30,14 @@ CASADI = (SimpleNamespace(sqrt=_ca.sqrt, asinh=_ca.asinh, cos=_ca.cos, sin=_ca.s
 
 def lib(*args):
     """:data:`MATH` for plain Python floats and ints, :data:`CASADI` if any argument is CasADi,
-    else :data:`NUMPY`."""
+    else :data:`NUMPY`.
+
+    Examples
+    --------
+    >>> import casadi as ca, numpy as np
+    >>> lib(0.44, 0.41) is MATH, lib(np.zeros(3), 0.41) is NUMPY, lib(ca.SX.sym("v"), 1) is CASADI
+    (True, True, True)
+    """
     kind = MATH
     for a in args:
         t = type(a)
@@ -51,7 +50,14 @@ def lib(*args):
 
 
 def is_symbolic(*args) -> bool:
-    """Whether any argument is a CasADi matrix or symbol."""
+    """Whether any argument is a CasADi matrix or symbol.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> is_symbolic(0.44, ca.SX.sym("v")), is_symbolic(0.44, 0.41)
+    (True, False)
+    """
     for a in args:
         if isinstance(a, CASADI_TYPES):
             return True
@@ -59,7 +65,14 @@ def is_symbolic(*args) -> bool:
 
 
 def all_floats(*args) -> bool:
-    """Whether every argument is a float (Python floats and NumPy float64 scalars)."""
+    """Whether every argument is a float (Python floats and NumPy float64 scalars).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> all_floats(0.44, np.float64(0.41)), all_floats(0.44, 1), all_floats(0.44, np.float32(1))
+    (True, False, False)
+    """
     for a in args:
         if not isinstance(a, float):
             return False

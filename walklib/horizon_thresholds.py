@@ -52,7 +52,10 @@ class TerrainSweeps:
 
 
 def terrain_sweeps(terrains=TERRAIN_NAMES, horizons=FIG4_HORIZONS, walker=None) -> TerrainSweeps:
-    """:func:`walklib.sweep.horizon_sweep` on every terrain, gathered into terrain x horizon tables."""
+    """:func:`walklib.sweep.horizon_sweep` on every terrain, gathered in terrain x horizon tables.
+
+    See the module's example (a sweep of every terrain takes a few seconds).
+    """
     tables, plans, corr, excess = {}, {}, {}, {}
     for name in terrains:
         table, ps = horizon_sweep(name, horizons=horizons, walker=walker, return_plans=True,
@@ -61,8 +64,12 @@ def terrain_sweeps(terrains=TERRAIN_NAMES, horizons=FIG4_HORIZONS, walker=None) 
         corr[name] = pd.Series(table.corr_full.to_numpy(), index=table.horizon)
         excess[name] = pd.Series(100 * (table.total_work.to_numpy() / ps["full"].total_work - 1),
                                  index=table.horizon)
-    frame = lambda d: pd.DataFrame(d).T.rename_axis(index="terrain", columns="horizon")  # noqa: E731
-    return TerrainSweeps(corr=frame(corr), excess_percent=frame(excess), tables=tables, plans=plans)
+    return TerrainSweeps(corr=_terrain_by_horizon(corr), excess_percent=_terrain_by_horizon(excess),
+                         tables=tables, plans=plans)
+
+
+def _terrain_by_horizon(series: dict) -> pd.DataFrame:
+    return pd.DataFrame(series).T.rename_axis(index="terrain", columns="horizon")
 
 
 def shortest_horizon(corr: pd.DataFrame, threshold: float = 0.9) -> int | None:
@@ -83,7 +90,7 @@ def shortest_horizon(corr: pd.DataFrame, threshold: float = 0.9) -> int | None:
 
 
 def excess_decay(excess_percent: pd.DataFrame, floor: float = 1e-6) -> pd.Series:
-    """Per-terrain factor by which the excess work shrinks per extra step of horizon (log-linear fit).
+    """Per-terrain factor by which the excess work shrinks per extra step of horizon (log-linear).
 
     Horizons whose excess is below ``floor`` (%) are left out: they see the whole walk and
     are exactly optimal.
@@ -107,7 +114,8 @@ def excess_decay(excess_percent: pd.DataFrame, floor: float = 1e-6) -> pd.Series
 
 
 def threshold_table(corr: pd.DataFrame, decay: Persistence | None = None,
-                    rho_thresholds=(0.8, 0.9, 0.95), energy_thresholds=(0.05, 0.01, 0.001)) -> pd.DataFrame:
+                    rho_thresholds=(0.8, 0.9, 0.95),
+                    energy_thresholds=(0.05, 0.01, 0.001)) -> pd.DataFrame:
     """The horizon each choice of threshold implies, for both of the paper's criteria.
 
     Returns

@@ -50,15 +50,19 @@ from .walker import Walker
 SPEEDS = (1.0, 1.25, 1.5)
 #: Shorter and longer fixed step lengths (m), paper Methods.
 SHORT_STEP, LONG_STEP = 0.59, 0.96
-#: Nominal step length (m) for L = 1 m at 1.5 m/s: the authors' modelNominalVals (paper text: 0.79 m).
+#: Nominal step length (m) for L = 1 m at 1.5 m/s: the authors' modelNominalVals
+#: (paper text: 0.79 m).
 NOMINAL_STEP, NOMINAL_SPEED = 0.7975, 1.5
 #: The four step-length conditions: three fixed lengths (m) and the preferred relationship.
 STEP_LENGTHS = (SHORT_STEP, NOMINAL_STEP, LONG_STEP, "preferred")
 
 
 def preferred_step_length(speed: float, exponent: float = PREFERRED_EXPONENT,
-                          anchor_speed: float = NOMINAL_SPEED, anchor_length: float = NOMINAL_STEP) -> float:
-    """Human preferred step length (m) at ``speed`` (m/s): ``anchor_length * (speed / anchor_speed)**exponent``.
+                          anchor_speed: float = NOMINAL_SPEED,
+                          anchor_length: float = NOMINAL_STEP) -> float:
+    """Human preferred step length (m) at ``speed`` (m/s).
+
+    ``anchor_length * (speed / anchor_speed)**exponent``.
 
     Examples
     --------
@@ -109,7 +113,8 @@ def similarity(trajectories) -> tuple[float, float]:
     """
     x = np.asarray(trajectories, dtype=float)
     if x.ndim != 2 or x.shape[1] < 2:
-        raise ValueError(f"need a steps x conditions array with at least two conditions, got shape {x.shape}.")
+        raise ValueError(f"need a steps x conditions array with at least two conditions, got "
+                         f"shape {x.shape}.")
     r = np.corrcoef(x, rowvar=False)
     pairs = r[np.triu_indices(x.shape[1], k=1)]
     return float(pairs.mean()), float(pairs.min())
@@ -157,7 +162,7 @@ class ParameterStudy:
 
 def parameter_study(terrain: Terrain | str = "P", speeds=SPEEDS, step_lengths=STEP_LENGTHS,
                     leg_length: float = 1.0, gravity: float = GRAVITY) -> ParameterStudy:
-    """Plan ``terrain`` for every speed x step-length condition and measure how alike the profiles are.
+    """Plan ``terrain`` for every speed x step-length condition; measure how alike the profiles are.
 
     Parameters
     ----------
@@ -199,17 +204,19 @@ def parameter_study(terrain: Terrain | str = "P", speeds=SPEEDS, step_lengths=ST
             p = plan(terrain, walker)
         except (PlanError, ValueError) as error:
             what = f"{length:g} m" if condition != "preferred" else f"preferred, {length:.4f} m"
-            raise PlanError(f"parameter study: no minimum-work plan on terrain {terrain.name!r} at "
-                            f"{speed:g} m/s with step length {what}: {getattr(error, 'message', error)}",
+            reason = getattr(error, "message", error)
+            raise PlanError(f"parameter study: no minimum-work plan on terrain {terrain.name!r} "
+                            f"at {speed:g} m/s with step length {what}: {reason}",
                             status=getattr(error, "status", "invalid terrain"),
-                            hint="drop that condition, or use a faster speed, longer steps or lower "
-                                 "terrain heights") from error
+                            hint="drop that condition, or use a faster speed, longer steps or "
+                                 "lower terrain heights") from error
         plans.append(p)
         rows.append({"speed_mps": speed, "step_length": name, "step_length_m": length,
-                     "alpha": walker.alpha, "step_time_s": walker.step_time * math.sqrt(leg_length / gravity),
+                     "alpha": walker.alpha,
+                     "step_time_s": walker.step_time * math.sqrt(leg_length / gravity),
                      "work_change_percent": p.work_change_percent})
-    speeds_si = np.column_stack([to_si_speed(p.steps.midstance_speed.to_numpy(), leg_length, gravity)
-                                 for p in plans])
+    speeds_si = np.column_stack([
+        to_si_speed(p.steps.midstance_speed.to_numpy(), leg_length, gravity) for p in plans])
     scaled = np.column_stack([scale(col) for col in speeds_si.T])
     mean, minimum = similarity(speeds_si)
     table = pd.DataFrame(rows)
@@ -218,7 +225,8 @@ def parameter_study(terrain: Terrain | str = "P", speeds=SPEEDS, step_lengths=ST
     table["corr_nominal"] = (np.corrcoef(speeds_si, rowvar=False)[nominal[0]] if nominal
                              else np.full(len(grid), np.nan))
     return ParameterStudy(conditions=table, plans=plans, speeds=speeds_si, scaled=scaled,
-                          similarity=mean, min_similarity=minimum, leg_length=leg_length, gravity=gravity)
+                          similarity=mean, min_similarity=minimum, leg_length=leg_length,
+                          gravity=gravity)
 
 
 __all__ = ["SPEEDS", "STEP_LENGTHS", "PREFERRED_EXPONENT", "NOMINAL_STEP", "NOMINAL_SPEED",

@@ -291,11 +291,11 @@ def discrepancies(result: dict) -> pd.DataFrame:
     pct = result["horizon_mean_percent_of_full"]
 
     def sets(values, digits=3):
-        return ", ".join(f"{values[s]:.{digits}g}" if values[s] < 1e-3 else f"{values[s]:.{digits}f}"
+        return ", ".join(f"{values[s]:.{digits}{'g' if values[s] < 1e-3 else 'f'}}"
                          for s in "123")
 
-    rows = [(f"correlation P-value, {t}", f"{result['model_human'][t]['p']:.2e}", f"{P['p'][t]:.1e}",
-             "Results 3") for t in ("UD", "D&UD", "C2")]
+    rows = [(f"correlation P-value, {t}", f"{result['model_human'][t]['p']:.2e}",
+             f"{P['p'][t]:.1e}", "Results 3") for t in ("UD", "D&UD", "C2")]
     rows += [
         ("step of the largest fluctuation, n2", f"i = {fluct['control2']['step']}",
          f"i = {P['max_fluctuation']['control2'][1]}", "Fig. 6C"),

@@ -18,8 +18,9 @@ through :meth:`SolverCache.get` (for inspection from a single thread).
 :data:`MAX_STEPS` steps in total (a solver's memory grows with its number of steps: about
 17 kB a step for the short SQP windows, 3.5 kB for the long mapped IPOPT ones, so the cache
 stays within about 150 MB); when a new one would exceed either bound the least recently used
-solvers are dropped first (the newest is always kept, however large). After dropping solvers the freed memory is handed back
-to the operating system (``malloc_trim`` on glibc), so the resident size follows the cache.
+solvers are dropped first (the newest is always kept, however large). After dropping solvers
+the freed memory is handed back to the operating system (``malloc_trim`` on glibc), so the
+resident size follows the cache.
 
 Examples
 --------

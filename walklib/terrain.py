@@ -96,7 +96,8 @@ class Terrain:
         >>> [len(Terrain.named(n)) for n in ("level", "U", "UD", "D&UD", "P", "C1")]
         [13, 13, 14, 16, 21, 28]
         """
-        return _named(profile_key(name), validation.whole(pad, "pad", minimum=0, what="level steps"))
+        key = profile_key(name)
+        return _named(key, validation.whole(pad, "pad", minimum=0, what="level steps"))
 
     @classmethod
     def from_heights(cls, heights, pad: int = PAD, name: str = "custom") -> "Terrain":
@@ -217,7 +218,7 @@ def profile_key(name: str) -> str:
 
 
 def profile_heights(name: str, height_unit: float = HEIGHT_UNIT) -> np.ndarray:
-    """Absolute heights (L) of a paper terrain's uneven footfalls, with ``height_unit`` (L) per unit.
+    """Absolute heights (L) of a paper terrain's uneven footfalls, ``height_unit`` (L) per unit.
 
     The profile's height changes (:data:`PROFILES`) summed footfall by footfall; "level" is one
     footfall at height 0. With the default unit these are the heights of :meth:`Terrain.named`.

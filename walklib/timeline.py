@@ -36,7 +36,8 @@ def _zero(plan) -> float:
     i = plan.steps.i.to_numpy()
     where = np.flatnonzero(i == 0)
     if where.size == 0:
-        raise ValueError(f"plan over terrain {plan.terrain_name!r} has no step i = 0 to put t = 0 on.")
+        raise ValueError(f"plan over terrain {plan.terrain_name!r} has no step i = 0 to put "
+                         "t = 0 on.")
     return float(_elapsed(plan)[where[0]])
 
 
