@@ -32,6 +32,7 @@ import pandas as pd
 from .errors import PlanError
 from .parameter_study import NOMINAL_SPEED, NOMINAL_STEP
 from .plan import plan
+from .sweep import speed_correlation
 from .terrain import ALIASES, HEIGHT_UNIT, PROFILES, TERRAIN_NAMES, Terrain, profile_heights
 from .walker import Walker
 
@@ -92,14 +93,12 @@ def compare_pendulums(terrain: Terrain | str, walkers: tuple[Walker, Walker] | N
     pl = plan(terrain, linear, strategy=strategy, horizon=horizon)
     pe = plan(terrain, exact, strategy=strategy, horizon=horizon)
     extra_l, extra_e = pl.total_work - pl.nominal_work, pe.total_work - pe.nominal_work
-    a, b = pl.steps.stride_speed.to_numpy(), pe.steps.stride_speed.to_numpy()
-    constant = np.ptp(a) < 1e-12 or np.ptp(b) < 1e-12
     return {
         "work_linear": pl.total_work, "work_exact": pe.total_work,
         "work_difference_percent": 100.0 * (pe.total_work / pl.total_work - 1.0),
         "work_change_linear": pl.work_change_percent, "work_change_exact": pe.work_change_percent,
         "extra_work_ratio": extra_e / extra_l if abs(extra_l) > 1e-12 else math.nan,
-        "speed_correlation": math.nan if constant else float(np.corrcoef(a, b)[0, 1]),
+        "speed_correlation": speed_correlation(pl.steps.stride_speed, pe.steps.stride_speed),
         "plans": (pl, pe),
     }
 

@@ -62,8 +62,8 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
         plans[m] = p
         rows.append({"horizon": m, "total_work": p.total_work, "work_change_percent": p.work_change_percent,
                      "work_per_step": p.total_work / len(p.steps),
-                     "corr_full": np.nan if level else _corr(p.steps.stride_speed,
-                                                             full.steps.stride_speed)})
+                     "corr_full": np.nan if level else speed_correlation(
+                         p.steps.stride_speed, full.steps.stride_speed)})
     table = pd.DataFrame(rows, columns=list(SWEEP_COLUMNS))
     return (table, plans) if return_plans else table
 
@@ -73,8 +73,19 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
 CONSTANT_SPEED_TOL = 1e-9
 
 
-def _corr(a, b) -> float:
-    """Pearson correlation; NaN (undefined) when either series is constant to within round-off."""
+def speed_correlation(a, b) -> float:
+    """Pearson correlation of two speed series; NaN (undefined) if either is constant.
+
+    Constant means varying by at most :data:`CONSTANT_SPEED_TOL` (round-off of a plan
+    that should be constant, e.g. on level ground).
+
+    Examples
+    --------
+    >>> round(speed_correlation([0.44, 0.46, 0.42], [0.45, 0.47, 0.44]), 4)
+    0.982
+    >>> speed_correlation([0.44, 0.44 + 1e-12, 0.44], [0.45, 0.47, 0.44])
+    nan
+    """
     a, b = np.asarray(a, float), np.asarray(b, float)
     if np.ptp(a) <= CONSTANT_SPEED_TOL or np.ptp(b) <= CONSTANT_SPEED_TOL:
         return float("nan")
