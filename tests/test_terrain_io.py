@@ -86,3 +86,10 @@ def test_a_file_with_too_many_heights():
     with pytest.raises(ValueError, match=f"has more than {MAX_FOOTFALLS} heights"):
         read_heights(io.StringIO("0\n" * (MAX_FOOTFALLS + 1)))
     assert np.all(read_heights(io.StringIO("0\n" * 10)) == 0)
+
+
+def test_a_file_opened_from_a_descriptor_is_named_as_a_stream(tmp_path):
+    path = tmp_path / "walk.txt"
+    path.write_text("0.05\n0.1\n")
+    with open(path) as f, open(f.fileno(), closefd=False) as by_descriptor:  # .name is an int
+        assert terrain_from_file(by_descriptor, pad=1).name == "<stream>"

@@ -93,9 +93,9 @@ def terrain_from_file(source, pad: int | None = None) -> Terrain:
 def _name(source) -> str:
     if hasattr(source, "read"):
         name = getattr(source, "name", None)
-        if isinstance(name, str) and not name.startswith("<"):
-            return Path(name).name
-        return name or "<stream>"
+        if not isinstance(name, str):  # a StringIO, or a file opened from a descriptor
+            return "<stream>"
+        return name if name.startswith("<") else Path(name).name
     return "<stdin>" if str(source) == "-" else Path(source).name
 
 
@@ -147,7 +147,7 @@ def _parse(f, name: str) -> np.ndarray:
             fields = next(csv.reader([text], delimiter=delimiter))
             if column >= len(fields):
                 raise ValueError(f"heights file {name}, line {number}: no value in the 'height' "
-                                 "column.")
+                                 f"column; give {FORMAT_HINT}.")
             heights.append(_number(fields[column].strip(), name, number))
             _check_count(heights, name)
         if not heights:
