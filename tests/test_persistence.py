@@ -72,3 +72,5 @@ def test_steps_until_below_rejects_bad_arguments():
         p.steps_until_below(0.01, "power")
     with pytest.raises(ValueError, match="fraction must be between 0 and 1"):
         p.steps_until_below(1.5)
+    with pytest.raises(TypeError, match="fraction must be a number, got '0.01' of type str"):
+        p.steps_until_below("0.01")

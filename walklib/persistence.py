@@ -76,7 +76,7 @@ class Persistence:
         powers = {"momentum": 1, "excess_energy": 1, "energy": 2}
         if measure not in powers:
             raise ValueError(f"unknown measure {measure!r}: choose one of {', '.join(powers)}.")
-        if not 0 < fraction < 1:
+        if not 0 < validation.real(fraction, "fraction") < 1:
             raise ValueError(f"fraction must be between 0 and 1, got {fraction!r}.")
         return math.ceil(math.log(fraction) / (powers[measure] * math.log(self.carry_fraction)))
 
