@@ -53,7 +53,6 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
         raise TypeError(f"horizons must be an iterable of whole numbers of steps, e.g. "
                         f"range(2, 9), got {horizons!r}.")
     horizons = [check_horizon(m) for m in horizons]
-    level = not np.any(terrain.height_changes(walker))
     full = plan(terrain, walker)
     plans: dict = {"full": full}
     rows = []
@@ -62,14 +61,14 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
         plans[m] = p
         rows.append({"horizon": m, "total_work": p.total_work, "work_change_percent": p.work_change_percent,
                      "work_per_step": p.total_work / len(p.steps),
-                     "corr_full": np.nan if level else speed_correlation(
-                         p.steps.stride_speed, full.steps.stride_speed)})
+                     "corr_full": speed_correlation(p.steps.stride_speed, full.steps.stride_speed)})
     table = pd.DataFrame(rows, columns=list(SWEEP_COLUMNS))
     return (table, plans) if return_plans else table
 
 
 #: Stride speeds that vary by less than this (sqrt(gL)) count as constant: their correlation is
-#: undefined. Solver tolerances leave ~1e-10 of round-off on a plan that should be constant.
+#: undefined. Plans on level ground vary by round-off only (below 1e-14 for every horizon and
+#: walker model); an uneven footfall moves the speeds by far more than this.
 CONSTANT_SPEED_TOL = 1e-9
 
 
@@ -111,5 +110,12 @@ def _in_notebook() -> bool:
 
 
 def plan_is_full(p: Plan, full: Plan, tol: float = 1e-8) -> bool:
-    """Whether two plans have the same push-offs to within ``tol``."""
-    return bool(np.max(np.abs(p.steps.pushoff_impulse.to_numpy() - full.steps.pushoff_impulse.to_numpy())) <= tol)
+    """Whether two plans have the same push-offs to within ``tol`` (sqrt(gL)).
+
+    Examples
+    --------
+    >>> plan_is_full(plan("U", strategy="horizon", horizon=13), plan("U"))   # m = N: the full plan
+    True
+    """
+    diff = p.steps.pushoff_impulse.to_numpy() - full.steps.pushoff_impulse.to_numpy()
+    return bool(np.max(np.abs(diff)) <= tol)
