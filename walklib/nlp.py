@@ -267,6 +267,11 @@ def formulate(window: Window, model: tuple = PAPER_MODEL) -> Formulation:
     >>> form.p.size1(), form.g.size1()
     (9, 8)
     """
+    with CASADI_LOCK:  # CasADi's symbols are not thread-safe either (walklib.solvercache)
+        return _formulate(window, model)
+
+
+def _formulate(window: Window, model: tuple) -> Formulation:
     n = window.n
     pendulum, fixed = _check_model(model)
     P, vplus, v = (ca.SX.sym(s, n) for s in ("P", "vplus", "v"))

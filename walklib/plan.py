@@ -218,7 +218,8 @@ def _check_constraints(strategy, horizon, terrain, walker, columns) -> None:
     if broken:
         raise PlanError(f"the {strategy} plan for terrain {terrain.name!r} breaks its constraints: "
                         + "; ".join(broken), status="constraint violation",
-                        hint="report this terrain; try IPOPT-friendly smaller height changes")
+                        hint="use smaller height changes or more level steps (pad); if the "
+                             "terrain is walkable, please report it: this is a bug")
 
 
 __all__ = ["Plan", "plan", "STRATEGIES", "STEP_COLUMNS", "PlanError"]
