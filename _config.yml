@@ -34,6 +34,7 @@ sphinx:
   local_extensions:
     offline_assets: book/_ext
     clean_console: book/_ext
+    table_style: book/_ext
   config:
     suppress_warnings: ["mystnb.unknown_mime_type"]
     nb_execution_show_tb: true

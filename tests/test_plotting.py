@@ -71,6 +71,28 @@ def test_plot_step_map_curves_follow_the_step_map():
     np.testing.assert_allclose(y, stepmap.step(x, 0.3, 0.05, w.alpha).next_midstance_speed)
 
 
+def test_plot_step_map_colours_up_and_down_steps_as_terrains_u_and_d_and_push_offs_in_gray():
+    from walklib.plotting import LEVEL_COLOR, TERRAIN_COLORS
+    rgb = matplotlib.colors.to_rgb
+    w, d = Walker(), 0.094
+    ax = plot_step_map(w, deltas=[-d, 0.0, d])
+    down, level, up = ax.lines[:3]
+    assert rgb(up.get_color()) == TERRAIN_COLORS["U"] and rgb(down.get_color()) == TERRAIN_COLORS["D"]
+    assert rgb(level.get_color()) == rgb(LEVEL_COLOR)
+    assert [ln.get_label() for ln in (down, up)] == [r"$\delta$ = -0.094 (down-step)",
+                                                       r"$\delta$ = +0.094 (up-step)"]
+    # an up-step lowers the map, a down-step raises it (the walker rises onto / falls off it)
+    v = np.asarray(level.get_xdata())
+    fast = v > 0.4
+    assert np.all(np.asarray(up.get_ydata())[fast] < np.asarray(level.get_ydata())[fast])
+    assert np.all(np.asarray(down.get_ydata()) > np.asarray(level.get_ydata()))
+    # several push-offs on level ground: grays, darker for a harder push-off, no terrain colour
+    ax = plot_step_map(w, impulses=[0.2, 0.26, 0.31])
+    grays = [rgb(ln.get_color()) for ln in ax.lines[:3]]
+    assert all(r == g == b for r, g, b in grays) and grays[0] > grays[1] > grays[2]
+    assert not set(grays) & set(TERRAIN_COLORS.values())
+
+
 def test_plot_stance_puts_the_com_one_leg_length_above_the_ground():
     traj = stance_trajectory(plan("U"))
     ax = plot_stance(traj)

@@ -51,6 +51,10 @@ def test_fig_1b_draws_real_plans_about_the_nominal_speed():
     # the terrain stems are the footfall heights b_i
     stems = terrain_ax.containers[0]
     np.testing.assert_allclose(stems.markerline.get_ydata(), Terrain.named("UD").heights)
+    low, high = terrain_ax.get_ylim()  # the highest and lowest markers are not cut by the frame
+    heights = np.asarray(Terrain.named("UD").heights)
+    margin = 0.15 * np.ptp(heights)
+    assert high > heights.max() + margin and low < heights.min() - margin
     with pytest.raises(ValueError, match="one terrain"):
         plot_trajectories([plan("U"), plan("D")])
 

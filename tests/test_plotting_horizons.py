@@ -1,9 +1,9 @@
-"""Finite horizons on every terrain, and persistence: the drawn data are the sweeps' and the decay's."""
+"""Finite horizons on every terrain: the drawn data are the sweeps'."""
 import matplotlib
 import numpy as np
 
-from walklib.horizon_thresholds import carried_energy, terrain_sweeps
-from walklib.plotting import TERRAIN_COLORS, plot_carried_energy, plot_horizon_terrains
+from walklib.horizon_thresholds import terrain_sweeps
+from walklib.plotting import TERRAIN_COLORS, plot_horizon_terrains
 
 
 def test_horizon_terrains_draws_every_terrain_in_its_colour():
@@ -20,11 +20,3 @@ def test_horizon_terrains_draws_every_terrain_in_its_colour():
     assert 13 not in u_work.get_xdata()
     assert np.all(np.asarray(u_work.get_ydata()) > 0)
     np.testing.assert_allclose(work_ax.lines[1].get_ydata(), sweeps.excess_percent.loc["P"])
-
-
-def test_carried_energy_falls_twice_as_fast_as_momentum_in_log_scale():
-    table = carried_energy(n_steps=8)
-    ax = plot_carried_energy(table, threshold=0.01)
-    momentum, energy, threshold = ax.lines
-    np.testing.assert_allclose(np.log(energy.get_ydata()), 2 * np.log(momentum.get_ydata()))
-    assert threshold.get_ydata()[0] == 0.01

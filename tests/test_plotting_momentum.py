@@ -31,6 +31,16 @@ def test_persistence_figure_draws_the_three_measures_and_where_each_energy_is_be
     assert ax.get_yscale() == "log"
 
 
+def test_the_perturbations_own_energy_falls_twice_as_fast_as_its_momentum_on_the_log_scale():
+    # (dv)^2 / 2 decays as carry**(2n) when dv decays as carry**n (chapters uneven-steps and
+    # finite-horizons draw this figure)
+    ax = plot_persistence(persistence(n_steps=8))
+    (momentum,) = _lines(ax, "momentum")
+    (energy,) = _lines(ax, "energy")
+    np.testing.assert_allclose(np.log(energy.get_ydata()), 2 * np.log(momentum.get_ydata()),
+                               rtol=1e-3, atol=1e-6)
+
+
 def test_marks_beyond_the_table_are_left_out():
     ax = plot_persistence(persistence(n_steps=8))
     assert [line.get_xdata()[0] for line in _lines(ax, "first-below")] == [7]

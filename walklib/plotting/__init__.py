@@ -11,7 +11,7 @@ them; none calls ``plt.show()``. One module per topic:
 - :mod:`walklib.plotting.concept`: the conceptual Fig. 1 (horizons, trajectories, the planner).
 - :mod:`walklib.plotting.optimizer`: the structure of the CasADi problem.
 - :mod:`walklib.plotting.terrains`: Fig. 3 with terrain strips, and its parameter-study inset.
-- :mod:`walklib.plotting.horizons`: finite horizons on every terrain; momentum persistence.
+- :mod:`walklib.plotting.horizons`: finite horizons on every terrain.
 - :mod:`walklib.plotting.human`: the human data (Fig. 5).
 - :mod:`walklib.plotting.walkstats`: the walking statistics of the human data (Fig. 6 A-F).
 - :mod:`walklib.plotting.comparison`: the model against the human data (Figs 7-8).
@@ -28,7 +28,7 @@ from .concept import plot_concept, plot_horizon_view, plot_planner_diagram, plot
 from .optimizer import constraint_jacobian_pattern, plot_constraint_sparsity
 from .terrains import (plot_parameter_study, plot_prediction, plot_terrain_predictions,
                        plot_terrain_strip, prediction_limits, strip_limits, terrain_strip)
-from .horizons import plot_carried_energy, plot_horizon_terrains
+from .horizons import plot_horizon_terrains
 from .human import (HUMAN_CREDIT, HUMAN_LABELS, human_speed_profile, plot_human_speeds,
                     plot_human_subjects, plot_human_terrains)
 from .walkstats import plot_fig6, plot_fig6_panel
@@ -53,7 +53,7 @@ __all__ = [
     "plot_concept", "plot_horizon_view", "plot_trajectories", "plot_planner_diagram",
     "constraint_jacobian_pattern", "plot_constraint_sparsity", "terrain_strip", "plot_terrain_strip",
     "strip_limits", "plot_prediction", "prediction_limits", "plot_terrain_predictions",
-    "plot_parameter_study", "plot_horizon_terrains", "plot_carried_energy",
+    "plot_parameter_study", "plot_horizon_terrains",
     # human, walkstats, comparison
     "HUMAN_LABELS", "HUMAN_CREDIT", "human_speed_profile", "plot_human_subjects", "plot_human_speeds",
     "plot_human_terrains", "plot_fig6_panel", "plot_fig6", "demeaned_speeds", "plot_model_vs_human",

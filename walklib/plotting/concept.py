@@ -30,23 +30,10 @@ from ..walker import Walker
 from ._common import axes_or_new, mark_first_uneven
 from .colors import terrain_color
 from .model import strategy_color
+from .transition import footfall_positions
 
 #: Colour of the finite-horizon marks in panel A.
 HORIZON_COLOR = "tab:blue"
-
-
-def footfall_positions(terrain, walker=None) -> np.ndarray:
-    """Forward position (L) of every footfall's foot; the walk's first stance foot is at 0.
-
-    Examples
-    --------
-    >>> from walklib import Terrain, Walker
-    >>> x = footfall_positions(Terrain.named("level"))
-    >>> bool(np.allclose(np.diff(x), Walker().step_length))
-    True
-    """
-    walker = walker or Walker()
-    return np.cumsum(terrain.horizontal_step_lengths(walker))
 
 
 def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=None, show=(-5, None)):
@@ -149,6 +136,7 @@ def plot_trajectories(plans, labels=None, axes=None):
     terrain = plans[0].terrain
     color = terrain_color(terrain.name)
     terrain_ax.stem(terrain.i, terrain.heights, linefmt=color, markerfmt="o", basefmt="0.6")
+    terrain_ax.margins(y=0.25)  # room for the markers of the highest and lowest footfalls
     terrain_ax.set_ylabel("$b_i$ ($L$)")
     labels = labels or [p.strategy if p.horizon is None else f"horizon $m$ = {p.horizon}" for p in plans]
     for p, label in zip(plans, labels):

@@ -1,12 +1,15 @@
-"""Finite horizons on every terrain, and the persistence that explains them (the book's Fig. 4 extras).
+"""Finite horizons on every terrain (the book's Fig. 4 extras).
+
+Momentum persistence, which explains them, is drawn by
+:func:`walklib.plotting.momentum.plot_persistence`.
 
 Examples
 --------
 >>> import matplotlib
 >>> matplotlib.use("Agg")
->>> from walklib.horizon_thresholds import carried_energy
->>> ax = plot_carried_energy(carried_energy(n_steps=10))
->>> ax.get_yscale()
+>>> from walklib.horizon_thresholds import terrain_sweeps
+>>> corr_ax, work_ax = plot_horizon_terrains(terrain_sweeps(("U",), horizons=[2, 3]))
+>>> work_ax.get_yscale()
 'log'
 """
 from __future__ import annotations
@@ -14,7 +17,6 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 from matplotlib.ticker import MaxNLocator
 
-from ._common import axes_or_new
 from .colors import terrain_color
 
 #: gid of the threshold lines, so tests and readers can find them.
@@ -62,31 +64,3 @@ def plot_horizon_terrains(sweeps, rho_threshold=0.9, axes=None):
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     corr_ax.legend(fontsize="small", ncol=2, loc="lower right")
     return corr_ax, work_ax
-
-
-def plot_carried_energy(table, threshold=0.01, ax=None):
-    """Momentum persistence: the fractions of a speed perturbation's momentum and energy left after n steps.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        From :func:`walklib.horizon_thresholds.carried_energy` (``step``, ``momentum``, ``energy``).
-    threshold : float
-        Energy fraction drawn as a dashed line (``gid="threshold"``).
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-        Lines: momentum fraction, energy fraction, then the threshold.
-    """
-    ax = axes_or_new(ax, figsize=(5, 3.2))
-    ax.plot(table.step, table.momentum, marker="o", markersize=3, color="k", label="momentum $c^n$")
-    ax.plot(table.step, table.energy, marker="s", markersize=3, color="tab:red",
-            label=r"energy $c^{2n}$ of $\Delta v$")
-    ax.axhline(threshold, color="0.5", linestyle="--", linewidth=1, gid=THRESHOLD,
-               label=f"{100 * threshold:g} %")
-    ax.set_yscale("log")
-    ax.set(xlabel="steps after the perturbation $n$", ylabel="fraction left")
-    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.legend(fontsize="small")
-    return ax

@@ -26,6 +26,7 @@ from .. import stepmap
 from ..timeline import footfall_times, midstance_times
 from ..walker import Walker
 from ._common import axes_or_new, mark_first_uneven
+from .colors import LEVEL_COLOR, terrain_color
 
 #: Axis labels (with units) of the per-step columns of a plan.
 LABELS = {
@@ -175,23 +176,38 @@ def plot_step_map(walker=None, impulses=None, deltas=(0.0,), ax=None, speeds=Non
 
     Draws one curve per (impulse, delta) pair and the identity line; a curve
     crosses the identity at a fixed point (a steady gait). Curves stop where
-    the walker falls back before mid-stance.
+    the walker falls back before mid-stance. An up-step (``delta > 0``) is drawn in the
+    colour of terrain U, a down-step in that of D, level ground in gray; several push-offs
+    on level ground in shades of gray, darker for a harder push-off. The legend names what
+    varies between the curves.
 
     Examples
     --------
     >>> ax = plot_step_map(impulses=[0.2, 0.26], deltas=[0.0])
     >>> len(ax.lines)          # two curves and the identity
     3
+    >>> [line.get_label() for line in ax.lines[:2]]
+    ['$P$ = 0.200', '$P$ = 0.260']
     """
     walker = walker or Walker()
     impulses = [walker.pushoff_impulse] if impulses is None else impulses
     speeds = np.linspace(0.05, 0.8, 200) if speeds is None else np.asarray(speeds)
     ax = axes_or_new(ax)
-    for impulse in impulses:
+    shades = ([LEVEL_COLOR] if len(impulses) == 1
+              else [str(g) for g in np.linspace(0.65, 0.0, len(impulses)).round(2)])
+    ground = {1: "up-step", -1: "down-step", 0: "level"}
+    for shade, impulse in zip(shades, impulses):
         for delta in deltas:
             nxt = stepmap.step(speeds, impulse, delta, walker.alpha,
                                walker.pendulum).next_midstance_speed
-            ax.plot(speeds, nxt, label=f"$P$ = {impulse:.3f}, $\\delta$ = {delta:+.3f}")
+            sign = int(np.sign(delta))
+            color = terrain_color({1: "U", -1: "D"}[sign]) if sign else shade
+            parts = []
+            if len(impulses) > 1 or len(deltas) == 1:
+                parts.append(f"$P$ = {impulse:.3f}")
+            if len(deltas) > 1 or delta != 0:
+                parts.append(f"$\\delta$ = {delta:+.3f} ({ground[sign]})")
+            ax.plot(speeds, nxt, color=color, label=", ".join(parts))
     ax.plot(speeds, speeds, color="0.6", linestyle=":", label="$v_{i+1} = v_i$")
     ax.set(xlabel=r"mid-stance speed $v_i$ ($\sqrt{gL}$)", ylabel=r"next mid-stance speed $v_{i+1}$ ($\sqrt{gL}$)")
     ax.legend(fontsize="small")

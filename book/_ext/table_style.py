@@ -1,0 +1,21 @@
+"""Sphinx extension of the book: readable tables.
+
+The theme draws pandas tables with almost no space between the columns, so that numbers of
+neighbouring columns run together. ``static/tables.css`` pads every cell of a DataFrame table
+and right-aligns its values, on every page.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+STATIC = Path(__file__).with_name("static")
+
+
+def _add_static(app, config) -> None:
+    config.html_static_path = [*config.html_static_path, str(STATIC)]
+
+
+def setup(app):
+    app.connect("config-inited", _add_static)
+    app.add_css_file("tables.css")
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
