@@ -18,8 +18,9 @@ them; none calls ``plt.show()``. One module per topic:
 - :mod:`walklib.plotting.beyond`: the exact pendulum and speed-dependent step lengths.
 """
 from .colors import LEVEL_COLOR, TERRAIN_COLORS, terrain_color
-from .model import (HORIZON_CMAP, LABELS, STRATEGY_COLORS, plot_horizon_sweep, plot_plan, plot_stance,
-                    plot_step_map, plot_strategies, plot_terrain, step_positions, strategy_color)
+from .model import (HORIZON_CMAP, LABELS, STRATEGY_COLORS, plot_horizon_sweep, plot_plan,
+                    plot_stance, plot_step_map, plot_strategies, plot_terrain, step_positions,
+                    strategy_color)
 from .transition import (plot_cobweb, plot_model, plot_step_outcomes, plot_task,
                          plot_transition_velocities)
 from .animation import WalkerAnimation, plot_walker_poses, walker_poses
@@ -33,9 +34,10 @@ from .human import (HUMAN_CREDIT, HUMAN_LABELS, human_speed_profile, plot_human_
                     plot_human_subjects, plot_human_terrains)
 from .walkstats import plot_fig6, plot_fig6_panel
 from .comparison import (demeaned_speeds, mean_horizon_correlation, plot_correlation_bars,
-                         plot_fluctuation_scatter, plot_fluctuation_scatters, plot_horizon_correlations,
-                         plot_log_likelihood_null, plot_low_pass, plot_model_vs_human,
-                         plot_model_vs_human_terrains, plot_step_residuals, scaled_fluctuations)
+                         plot_fluctuation_scatter, plot_fluctuation_scatters,
+                         plot_horizon_correlations, plot_log_likelihood_null, plot_low_pass,
+                         plot_model_vs_human, plot_model_vs_human_terrains, plot_step_residuals,
+                         scaled_fluctuations)
 from .beyond import (PAIR_STYLES, plot_paired_bars, plot_plan_pairs, plot_small_angle_error,
                      plot_work_difference)
 
@@ -47,19 +49,20 @@ __all__ = [
     "plot_plan", "plot_strategies", "plot_step_map", "plot_stance", "plot_horizon_sweep",
     # transition, animation, momentum
     "plot_task", "plot_model", "plot_transition_velocities", "plot_cobweb", "plot_step_outcomes",
-    "WalkerAnimation", "plot_walker_poses", "walker_poses", "plot_persistence", "plot_speed_deficit",
-    "plot_walks",
+    "WalkerAnimation", "plot_walker_poses", "walker_poses", "plot_persistence",
+    "plot_speed_deficit", "plot_walks",
     # concept, optimizer, terrains, horizons
     "plot_concept", "plot_horizon_view", "plot_trajectories", "plot_planner_diagram",
-    "constraint_jacobian_pattern", "plot_constraint_sparsity", "terrain_strip", "plot_terrain_strip",
-    "strip_limits", "plot_prediction", "prediction_limits", "plot_terrain_predictions",
-    "plot_parameter_study", "plot_horizon_terrains",
+    "constraint_jacobian_pattern", "plot_constraint_sparsity", "terrain_strip",
+    "plot_terrain_strip", "strip_limits", "plot_prediction", "prediction_limits",
+    "plot_terrain_predictions", "plot_parameter_study", "plot_horizon_terrains",
     # human, walkstats, comparison
-    "HUMAN_LABELS", "HUMAN_CREDIT", "human_speed_profile", "plot_human_subjects", "plot_human_speeds",
-    "plot_human_terrains", "plot_fig6_panel", "plot_fig6", "demeaned_speeds", "plot_model_vs_human",
-    "plot_model_vs_human_terrains", "scaled_fluctuations", "plot_fluctuation_scatter",
-    "plot_fluctuation_scatters", "plot_correlation_bars", "plot_log_likelihood_null",
-    "mean_horizon_correlation", "plot_horizon_correlations", "plot_step_residuals", "plot_low_pass",
+    "HUMAN_LABELS", "HUMAN_CREDIT", "human_speed_profile", "plot_human_subjects",
+    "plot_human_speeds", "plot_human_terrains", "plot_fig6_panel", "plot_fig6", "demeaned_speeds",
+    "plot_model_vs_human", "plot_model_vs_human_terrains", "scaled_fluctuations",
+    "plot_fluctuation_scatter", "plot_fluctuation_scatters", "plot_correlation_bars",
+    "plot_log_likelihood_null", "mean_horizon_correlation", "plot_horizon_correlations",
+    "plot_step_residuals", "plot_low_pass",
     # beyond the paper
     "PAIR_STYLES", "plot_plan_pairs", "plot_paired_bars", "plot_work_difference",
     "plot_small_angle_error",

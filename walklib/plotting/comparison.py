@@ -38,8 +38,8 @@ def demeaned_speeds(model, speeds):
     """
     model, speeds = np.asarray(model, float), np.asarray(speeds, float)
     if speeds.ndim != 2 or len(model) != len(speeds):
-        raise ValueError(f"model has {len(model)} steps, speeds shape {speeds.shape}: need steps x subjects "
-                         "with one row per model step.")
+        raise ValueError(f"model has {len(model)} steps, speeds shape {speeds.shape}: need "
+                         "steps x subjects with one row per model step.")
     return model - model.mean(), speeds - speeds.mean(axis=0)
 
 
@@ -50,7 +50,7 @@ def _rho_text(correlation):
 
 
 def plot_model_vs_human(model, speeds, i=None, correlation=None, title=None, axes=None, color="k"):
-    """One terrain of the paper's Fig. 7: model speeds (top) against the human mean ± 1 s.d. (bottom).
+    """One terrain of the paper's Fig. 7: model speeds (top), the human mean ± 1 s.d. (bottom).
 
     Parameters
     ----------
@@ -79,8 +79,8 @@ def plot_model_vs_human(model, speeds, i=None, correlation=None, title=None, axe
 
     Examples
     --------
-    >>> axes = plot_model_vs_human([0.47, 0.50, 0.46], [[1.4, 1.3], [1.5, 1.4], [1.3, 1.2]], i=[-1, 0, 1],
-    ...                            title="toy")
+    >>> axes = plot_model_vs_human([0.47, 0.50, 0.46], [[1.4, 1.3], [1.5, 1.4], [1.3, 1.2]],
+    ...                            i=[-1, 0, 1], title="toy")
     >>> axes[0].get_title(), axes[1].get_ylabel()
     ('toy', 'human speed (m/s)')
     """
@@ -93,7 +93,8 @@ def plot_model_vs_human(model, speeds, i=None, correlation=None, title=None, axe
     top.plot(i, model, color=color, marker="o", markersize=3, label="model")
     top.axhline(model.mean(), color=color, linewidth=0.8, alpha=0.6)
     mean, sd = speeds.mean(axis=1), fluctuation.std(axis=1, ddof=1)
-    bottom.fill_between(i, mean - sd, mean + sd, color=color, alpha=0.25, linewidth=0, label="±1 s.d.")
+    bottom.fill_between(i, mean - sd, mean + sd, color=color, alpha=0.25, linewidth=0,
+                        label="±1 s.d.")
     bottom.plot(i, mean, color=color, marker="o", markersize=3, label="human mean")
     bottom.axhline(speeds.mean(), color=color, linewidth=0.8, alpha=0.6)
     for ax in axes:
@@ -416,7 +417,8 @@ def plot_correlation_bars(correlations, ax=None, colors=None, mean_label=True):
     >>> from walklib.stats import Correlation
     >>> ax = plot_correlation_bars({"A": Correlation(0.4, (0.3, 0.5), 1e-6, 100),
     ...                             "B": Correlation(0.6, (0.5, 0.7), 1e-9, 100)})
-    >>> [round(float(p.get_height()), 2) for p in ax.patches], round(float(ax.lines[-1].get_ydata()[0]), 2)
+    >>> bars = [round(float(p.get_height()), 2) for p in ax.patches]
+    >>> bars, round(float(ax.lines[-1].get_ydata()[0]), 2)
     ([0.4, 0.6], 0.5)
     """
     ax = axes_or_new(ax, figsize=(5, 3.2))
@@ -426,11 +428,13 @@ def plot_correlation_bars(correlations, ax=None, colors=None, mean_label=True):
     low, high = (np.array([correlations[n].ci95[k] for n in names]) for k in (0, 1))
     x = np.arange(len(names))
     ax.bar(x, rho, color=[colors.get(n, "0.6") for n in names], width=0.7)
-    ax.errorbar(x, rho, yerr=[rho - low, high - rho], fmt="none", ecolor="k", capsize=3, linewidth=1)
+    ax.errorbar(x, rho, yerr=[rho - low, high - rho], fmt="none", ecolor="k", capsize=3,
+                linewidth=1)
     for k, n in enumerate(names):
         if correlations[n].p < 0.05:
             ax.text(k, high[k] + 0.02, "*", ha="center", va="bottom")
-    ax.axhline(rho.mean(), color="k", linestyle=":", label=f"mean ρ = {rho.mean():.2f}" if mean_label else None)
+    ax.axhline(rho.mean(), color="k", linestyle=":",
+               label=f"mean ρ = {rho.mean():.2f}" if mean_label else None)
     ax.set_xticks(x, names)
     ax.set(ylabel="correlation ρ (model, human)", ylim=(0, max(1.0, high.max() + 0.1)))
     if mean_label:
@@ -459,7 +463,8 @@ def plot_log_likelihood_null(ratio, ax=None, bins=30, color="0.6"):
     Examples
     --------
     >>> from walklib.likelihood import LikelihoodRatio
-    >>> ax = plot_log_likelihood_null(LikelihoodRatio("U", -20.0, np.array([30.0, 36.0, 33.0]), 13), bins=3)
+    >>> ratio = LikelihoodRatio("U", -20.0, np.array([30.0, 36.0, 33.0]), 13)
+    >>> ax = plot_log_likelihood_null(ratio, bins=3)
     >>> float(ax.lines[0].get_xdata()[0]), ax.get_title()
     (-20.0, 'U: log-likelihood ratio 33 ± 3 (nats)')
     """
@@ -500,7 +505,8 @@ def mean_horizon_correlation(rhos):
     """
     import pandas as pd
     longest = max(int(r.index.max()) for r in rhos.values())
-    mean = {m: float(np.mean([r.get(m, r.attrs["full"]) for r in rhos.values()])) for m in range(2, longest + 1)}
+    mean = {m: float(np.mean([r.get(m, r.attrs["full"]) for r in rhos.values()]))
+            for m in range(2, longest + 1)}
     series = pd.Series(mean, name="mean", dtype=float).rename_axis("horizon")
     series.attrs["full"] = float(np.mean([r.attrs["full"] for r in rhos.values()]))
     return series
@@ -534,8 +540,8 @@ def plot_horizon_correlations(rhos, ax=None, colors=None):
     ax = axes_or_new(ax, figsize=(6, 3.6))
     colors = TERRAIN_COLORS if colors is None else colors
     for name, r in rhos.items():
-        ax.plot(r.index, r.to_numpy(), color=colors.get(name), marker="o", markersize=2.5, linewidth=1,
-                label=name)
+        ax.plot(r.index, r.to_numpy(), color=colors.get(name), marker="o", markersize=2.5,
+                linewidth=1, label=name)
     mean = mean_horizon_correlation(rhos)
     ax.plot(mean.index, mean.to_numpy(), color="0.5", linewidth=3, alpha=0.8, label="mean")
     ax.axhline(0, color="0.8", linewidth=0.6, zorder=0, gid="zero")

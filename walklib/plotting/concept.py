@@ -36,8 +36,9 @@ from .transition import footfall_positions
 HORIZON_COLOR = "tab:blue"
 
 
-def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=None, show=(-5, None)):
-    """Fig. 1A: the walker at mid-stance on footfall ``at`` sees a finite horizon and the full horizon.
+def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=None,
+                      show=(-5, None)):
+    """Fig. 1A: the walker at mid-stance on footfall ``at`` sees a finite and the full horizon.
 
     Parameters
     ----------
@@ -73,7 +74,8 @@ def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=N
     feet = x[first:last + 1]
     edges = np.concatenate([[feet[0] - half], (feet[:-1] + feet[1:]) / 2, [feet[-1] + half]])
     ax.stairs(heights[first:last + 1], edges, baseline=heights.min() - 0.3, fill=True, color="0.85")
-    ax.stairs(heights[first:last + 1], edges, baseline=None, color="0.3", linewidth=1.2, gid="ground")
+    ax.stairs(heights[first:last + 1], edges, baseline=None, color="0.3", linewidth=1.2,
+              gid="ground")
     # the walker at mid-stance: stance leg vertical, point mass at one leg length, trunk and head
     foot, ground = x[k0], heights[k0]
     com = np.array([foot, ground + 1.0])
@@ -87,8 +89,8 @@ def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=N
     # sight lines to the footfalls inside the finite horizon
     seen = np.arange(k0 + 1, k0 + horizon + 1)
     for k in seen:
-        ax.plot([head[0], x[k]], [head[1], heights[k]], color=HORIZON_COLOR, linewidth=0.6, alpha=0.6,
-                gid="sight")
+        ax.plot([head[0], x[k]], [head[1], heights[k]], color=HORIZON_COLOR, linewidth=0.6,
+                alpha=0.6, gid="sight")
     # brackets above the walker: the finite horizon (m footfalls), the full horizon (all the rest)
     top = head[1] + 0.4
     for gid, ks, y, color, text in (
@@ -96,12 +98,13 @@ def plot_horizon_view(terrain, walker=None, at: int = -3, horizon: int = 4, ax=N
             ("full-horizon", np.arange(k0 + 1, last + 1), top + 0.6, "0.35",
              "full horizon: every remaining step")):
         xs = x[ks]
-        ax.plot(xs, np.full(xs.size, y), color=color, linewidth=1.5, marker="|", markersize=8, gid=gid)
+        ax.plot(xs, np.full(xs.size, y), color=color, linewidth=1.5, marker="|", markersize=8,
+                gid=gid)
         ax.text(xs.mean(), y + 0.08, text, ha="center", va="bottom", color=color, fontsize="medium")
     # the first uneven footfall
     k_zero = int(np.flatnonzero(i == 0)[0])
-    ax.annotate("$i = 0$", (x[k_zero], heights[k_zero]), xytext=(0, -14), textcoords="offset points",
-                ha="center", fontsize="medium")
+    ax.annotate("$i = 0$", (x[k_zero], heights[k_zero]), xytext=(0, -14),
+                textcoords="offset points", ha="center", fontsize="medium")
     ax.set_aspect("equal")
     ax.set_xlim(edges[0] - 0.2, edges[-1] + 0.2)
     ax.set_ylim(heights.min() - 0.3, top + 1.05)
@@ -128,7 +131,8 @@ def plot_trajectories(plans, labels=None, axes=None):
     """
     plans = list(plans)
     if len({p.terrain.heights for p in plans}) != 1:
-        raise ValueError("plot_trajectories compares plans on one terrain; these plans differ in terrain.")
+        raise ValueError("plot_trajectories compares plans on one terrain; "
+                         "these plans differ in terrain.")
     if axes is None:
         _, axes = plt.subplots(2, 1, sharex=True, figsize=(8.8, 3.6), height_ratios=(1, 2.2),
                                layout="constrained")
@@ -138,7 +142,8 @@ def plot_trajectories(plans, labels=None, axes=None):
     terrain_ax.stem(terrain.i, terrain.heights, linefmt=color, markerfmt="o", basefmt="0.6")
     terrain_ax.margins(y=0.25)  # room for the markers of the highest and lowest footfalls
     terrain_ax.set_ylabel("$b_i$ ($L$)")
-    labels = labels or [p.strategy if p.horizon is None else f"horizon $m$ = {p.horizon}" for p in plans]
+    labels = labels or [p.strategy if p.horizon is None else f"horizon $m$ = {p.horizon}"
+                        for p in plans]
     for p, label in zip(plans, labels):
         speed_ax.plot(p.steps.i, p.steps.midstance_speed, marker="o", markersize=3, label=label,
                       color=strategy_color(p))
@@ -205,7 +210,8 @@ def plot_planner_diagram(target_plan, ax=None):
     cx, _ = centres["box-controller"]
     bx, _ = centres["box-body"]
     ax.annotate("", xy=(cx, 0), xytext=(bx, 0), gid="arrow-body-controller",
-                arrowprops=dict(arrowstyle="-|>", color="0.2", connectionstyle="bar,fraction=-0.25"))
+                arrowprops=dict(arrowstyle="-|>", color="0.2",
+                                connectionstyle="bar,fraction=-0.25"))
     ax.text((cx + bx) / 2, -0.5, "body state and speed", ha="center", va="top", fontsize="medium")
     # the target momentum: the plan's mid-stance speeds, as a sparkline inside its box
     tx = names.index("box-target") * (width + gap)

@@ -15,14 +15,15 @@ from .colors import terrain_color
 HUMAN_LABELS = {"time_s": "time $t$ (s)", "i": "step $i$", "speed_mps": "speed (m/s)"}
 #: The credit that every figure of the human data must carry (CC BY 4.0).
 HUMAN_CREDIT = "Data: O. Darici and A. D. Kuo, kuo-lab/uneventerrainexperiment (CC BY 4.0)"
-_CONTROL_TITLES = {"control1": "Control (set 1)", "control2": "Control (set 2)", "control3": "Control (set 3)"}
+_CONTROL_TITLES = {f"control{k}": f"Control (set {k})" for k in (1, 2, 3)}
 
 
 def _human_terrain(human, terrain):
-    """The rows of one terrain of a :func:`walklib.datasets.load_human` table; an error if there are none."""
+    """The rows of one terrain of a :func:`walklib.datasets.load_human` table (an error if none)."""
     rows = human[human.terrain == terrain]
     if rows.empty:
-        raise ValueError(f"No rows for terrain {terrain!r}; the table has {sorted(human.terrain.unique())}.")
+        raise ValueError(f"No rows for terrain {terrain!r}; the table has "
+                         f"{sorted(human.terrain.unique())}.")
     return rows
 
 
@@ -55,12 +56,13 @@ def human_speed_profile(human, terrain):
     rows = _human_terrain(human, terrain)
     fluctuation = rows.speed_mps - rows.groupby("subject").speed_mps.transform("mean")
     by_step = rows.assign(fluctuation=fluctuation).groupby("i")
-    return by_step.agg(time_s=("time_s", "mean"), mean=("speed_mps", "mean"), sd_total=("speed_mps", "std"),
-                       sd_fluctuation=("fluctuation", "std"), subjects=("subject", "nunique"))
+    return by_step.agg(time_s=("time_s", "mean"), mean=("speed_mps", "mean"),
+                       sd_total=("speed_mps", "std"), sd_fluctuation=("fluctuation", "std"),
+                       subjects=("subject", "nunique"))
 
 
 def plot_human_subjects(human, terrain, ax=None, x="time_s", color=None, **style):
-    """Each subject's speed per footfall on one terrain (mean over the subject's trials), one line each.
+    """Each subject's speed per footfall on one terrain (mean over their trials), one line each.
 
     Like the upper panels of the paper's Fig. 5. Subjects walk at their own
     self-selected speeds, so the lines are offset from each other.
@@ -86,17 +88,19 @@ def plot_human_subjects(human, terrain, ax=None, x="time_s", color=None, **style
     --------
     >>> from walklib.datasets import load_human
     >>> ax = plot_human_subjects(load_human(), "D&UD")
-    >>> len([line for line in ax.lines if line.get_gid() != "first-uneven"])  # 11 subjects in the files
+    >>> len([line for line in ax.lines if line.get_gid() != "first-uneven"])  # 11 in the files
     11
     """
     ax = axes_or_new(ax)
     color = terrain_color(terrain) if color is None else color
-    style = {"marker": "o", "markersize": 2, "linewidth": 0.8, "alpha": 0.6, "color": color, **style}
+    style = {"marker": "o", "markersize": 2, "linewidth": 0.8, "alpha": 0.6, "color": color,
+             **style}
     for subject, rows in _human_terrain(human, terrain).groupby("subject"):
         rows = rows.sort_values("i")
         ax.plot(rows[x], rows.speed_mps, label=f"subject {subject}", **style)
     mark_first_uneven(ax)
-    ax.set(xlabel=HUMAN_LABELS[x], ylabel=HUMAN_LABELS["speed_mps"], title=_CONTROL_TITLES.get(terrain, terrain))
+    ax.set(xlabel=HUMAN_LABELS[x], ylabel=HUMAN_LABELS["speed_mps"],
+           title=_CONTROL_TITLES.get(terrain, terrain))
     return ax
 
 
@@ -142,7 +146,8 @@ def plot_human_speeds(human, terrain, ax=None, x="time_s", color=None):
                         linewidth=0, label=label)
     ax.plot(where, profile["mean"], color=color, marker="o", markersize=3, label="mean")
     mark_first_uneven(ax)
-    ax.set(xlabel=HUMAN_LABELS[x], ylabel=HUMAN_LABELS["speed_mps"], title=_CONTROL_TITLES.get(terrain, terrain))
+    ax.set(xlabel=HUMAN_LABELS[x], ylabel=HUMAN_LABELS["speed_mps"],
+           title=_CONTROL_TITLES.get(terrain, terrain))
     return ax
 
 
@@ -183,7 +188,8 @@ def plot_human_terrains(human, terrains, x="time_s", axes=None, columns=3):
         cols, pairs = min(n, columns), -(-n // columns)
         fig, grid = plt.subplots(2 * pairs, cols, figsize=(2.7 * cols + 0.4, 4.8 * pairs),
                                  squeeze=False, constrained_layout=True)
-        axes = np.array([[grid[2 * (k // cols) + row, k % cols] for k in range(n)] for row in (0, 1)])
+        axes = np.array([[grid[2 * (k // cols) + row, k % cols] for k in range(n)]
+                         for row in (0, 1)])
         for ax in set(grid.flat) - set(axes.flat):
             ax.set_visible(False)                       # the unused places of the last pair of rows
         for row in (0, 1):

@@ -78,7 +78,8 @@ def step_positions(plan, column, x="i"):
     --------
     >>> from walklib import plan
     >>> p = plan("U")
-    >>> bool((step_positions(p, "pushoff_work", "time") < step_positions(p, "midstance_speed", "time")).all())
+    >>> pushoffs = step_positions(p, "pushoff_work", "time")
+    >>> bool((pushoffs < step_positions(p, "midstance_speed", "time")).all())
     True
     """
     if x == "i":
@@ -115,7 +116,8 @@ def plot_terrain(terrain, ax=None, **style):
     return ax
 
 
-def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None, x="i", **style):
+def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None, x="i",
+              **style):
     """Stacked panels of per-step quantities of a plan against step i or time (the paper's Fig. 2D).
 
     Parameters
@@ -142,7 +144,8 @@ def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=
     'step $i$'
     """
     if axes is None:
-        _, axes = plt.subplots(len(what), 1, sharex=True, figsize=(6, 1.8 * len(what) + 0.6), squeeze=False)
+        _, axes = plt.subplots(len(what), 1, sharex=True, figsize=(6, 1.8 * len(what) + 0.6),
+                               squeeze=False)
     axes = np.ravel(axes)
     for ax, column in zip(axes, what):
         _per_step(ax, plan, column, x=x, **style)
@@ -151,7 +154,7 @@ def plot_plan(plan, what=("midstance_speed", "time_gain", "pushoff_work"), axes=
 
 
 def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work"), axes=None, x="i"):
-    """Several plans overlaid on the same panels, labelled with strategy (or horizon) and work change.
+    """Several plans overlaid on the same panels, labelled with strategy (or horizon), work change.
 
     With ``x="time"`` this is the paper's Fig. 2D: speed, time gain and push-off
     work against time.
@@ -172,7 +175,7 @@ def plot_strategies(plans, what=("midstance_speed", "time_gain", "pushoff_work")
 
 
 def plot_step_map(walker=None, impulses=None, deltas=(0.0,), ax=None, speeds=None):
-    """The step-to-step map: next mid-stance speed against this one, for push-offs and landing angles.
+    """The step-to-step map: next mid-stance speed against this one, for push-offs and landings.
 
     Draws one curve per (impulse, delta) pair and the identity line; a curve
     crosses the identity at a fixed point (a steady gait). Curves stop where
@@ -209,13 +212,14 @@ def plot_step_map(walker=None, impulses=None, deltas=(0.0,), ax=None, speeds=Non
                 parts.append(f"$\\delta$ = {delta:+.3f} ({ground[sign]})")
             ax.plot(speeds, nxt, color=color, label=", ".join(parts))
     ax.plot(speeds, speeds, color="0.6", linestyle=":", label="$v_{i+1} = v_i$")
-    ax.set(xlabel=r"mid-stance speed $v_i$ ($\sqrt{gL}$)", ylabel=r"next mid-stance speed $v_{i+1}$ ($\sqrt{gL}$)")
+    ax.set(xlabel=r"mid-stance speed $v_i$ ($\sqrt{gL}$)",
+           ylabel=r"next mid-stance speed $v_{i+1}$ ($\sqrt{gL}$)")
     ax.legend(fontsize="small")
     return ax
 
 
 def plot_stance(trajectory, ax=None, legs_every=6):
-    """Centre-of-mass path and stance legs of a :func:`walklib.stance.stance_trajectory`, over the ground.
+    """Centre-of-mass path and stance legs of a :func:`walklib.stance.stance_trajectory`.
 
     The feet are recovered from the COM and the leg angle (the leg has unit
     length); the ground is drawn as a level tread under each footfall.
@@ -232,7 +236,8 @@ def plot_stance(trajectory, ax=None, legs_every=6):
     x, y, theta = (trajectory[c].to_numpy() for c in ("com_x", "com_y", "leg_angle"))
     foot_x, foot_y = x - np.sin(theta), y - np.cos(theta)
     feet = np.unique(np.round(np.column_stack([foot_x, foot_y]), 9), axis=0)
-    half = np.mean(np.diff(feet[:, 0])) / 2 if len(feet) > 1 else 0.4  # tread half-width beyond the end feet
+    # tread half-width beyond the end feet
+    half = np.mean(np.diff(feet[:, 0])) / 2 if len(feet) > 1 else 0.4
     ground_x = np.concatenate([[feet[0, 0] - half], feet[:, 0], [feet[-1, 0] + half]])
     ground_y = np.concatenate([feet[:1, 1], feet[:, 1], feet[-1:, 1]])
     ax.step(ground_x, ground_y, where="mid", color="0.3", label="ground")
@@ -295,10 +300,11 @@ def plot_horizon_sweep(table, plans=None, horizons=None, speed="midstance_speed"
         norm = Normalize(min(horizons), max(horizons))
         for column, ax in zip((speed, "pushoff_work"), axes[:2]):
             for m in horizons:
-                _per_step(ax, plans[m], column, x=x, color=HORIZON_CMAP(norm(m)), label=f"$m$ = {m}")
+                _per_step(ax, plans[m], column, x=x, color=HORIZON_CMAP(norm(m)),
+                          label=f"$m$ = {m}")
             if full is not None:  # last and above the finite horizons, as in the paper
-                _per_step(ax, full, column, x=x, color="0.55", linewidth=3, alpha=0.75, markersize=4,
-                          zorder=5, label="full horizon", gid=FULL_HORIZON)
+                _per_step(ax, full, column, x=x, color="0.55", linewidth=3, alpha=0.75,
+                          markersize=4, zorder=5, label="full horizon", gid=FULL_HORIZON)
             ax.set_xlabel(X_LABELS[x])
         bar = axes[0].figure.colorbar(ScalarMappable(norm, HORIZON_CMAP), ax=list(axes[:2]),
                                       label="horizon $m$")

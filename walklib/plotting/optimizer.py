@@ -19,7 +19,7 @@ from ._common import axes_or_new
 
 
 def constraint_jacobian_pattern(window) -> np.ndarray:
-    """Which constraint depends on which variable: the nonzeros of d g / d x, variables ordered by step.
+    """Which constraint depends on which variable: the nonzeros of dg/dx, variables step by step.
 
     Columns are ``P_0, vplus_0, v_0, P_1, ...`` (the formulation stores all ``P``
     first); rows are the constraints in :func:`walklib.nlp.formulate` order (two per

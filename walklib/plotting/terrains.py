@@ -1,4 +1,4 @@
-"""The paper's Fig. 3: minimum-work speed predictions against time, each over a strip of its terrain,
+"""The paper's Fig. 3: minimum-work speed predictions against time, over a strip of their terrain,
 and the Fig. 3 inset: the parameter study, scaled and superimposed.
 
 Time is that of :mod:`walklib.timeline` (sqrt(L/g), 0 at the mid-stance of step i = 0). The
@@ -39,7 +39,7 @@ CONDITION_STYLES = {"0.59 m": ":", "0.7975 m": "-", "0.96 m": "--", "preferred":
 
 
 def terrain_strip(plan):
-    """Edges (sqrt(L/g)) and heights (L) of the ground under the stance foot, along the plan's clock.
+    """Edges (sqrt(L/g)) and heights (L) of the ground under the stance foot, on the plan's clock.
 
     Returns
     -------
@@ -129,8 +129,8 @@ def plot_prediction(plan, axes=None, color=None, title=None, strip_ylim=None):
     speed_ax.axhline(plan.walker.midstance_speed, color="0.6", linewidth=0.8)
     mark_first_uneven(speed_ax)
     name = TITLES.get(plan.terrain_name, plan.terrain_name)
-    speed_ax.set_title(f"{name}  ({plan.work_change_percent:+.1f}% work)" if title is None else title,
-                       fontsize="medium")
+    title = f"{name}  ({plan.work_change_percent:+.1f}% work)" if title is None else title
+    speed_ax.set_title(title, fontsize="medium")
     speed_ax.tick_params(labelbottom=False)
     plot_terrain_strip(plan, strip_ax, color=color, ylim=strip_ylim)
     return speed_ax, strip_ax
@@ -207,7 +207,7 @@ def plot_terrain_predictions(plans, ncols=2, xlim=None, ylim=None, strip_ylim=No
 
 
 def plot_parameter_study(study, axes=None):
-    """The Fig. 3 inset: the parameter study's speed profiles as walked, then scaled and superimposed.
+    """The Fig. 3 inset: the parameter study's speed profiles as walked, then scaled, superimposed.
 
     Left: every condition's mid-stance speed (m/s) against its own time (s): the
     amplitudes and durations differ. Right: the profiles scaled
@@ -239,10 +239,12 @@ def plot_parameter_study(study, axes=None):
     base = np.asarray(TERRAIN_COLORS.get(study.plans[0].terrain_name, (0.2, 0.2, 0.2)))
     speeds = sorted(table.speed_mps.unique())
     light, dark = base + (1 - base) * 0.55, base * 0.6  # slowest lightest, fastest darkest
-    shade = {s: tuple(light + (dark - light) * k / max(1, len(speeds) - 1)) for k, s in enumerate(speeds)}
+    shade = {s: tuple(light + (dark - light) * k / max(1, len(speeds) - 1))
+             for k, s in enumerate(speeds)}
     seconds = math.sqrt(study.leg_length / study.gravity)
     for k, (row, p) in enumerate(zip(table.itertuples(), study.plans)):
-        style = dict(color=shade[row.speed_mps], linestyle=CONDITION_STYLES.get(row.step_length, "-"),
+        style = dict(color=shade[row.speed_mps],
+                     linestyle=CONDITION_STYLES.get(row.step_length, "-"),
                      marker="o", markersize=2.5, linewidth=1.2,
                      label=f"{row.speed_mps:g} m/s, {row.step_length}")
         nominal = to_si_speed(p.walker.midstance_speed, study.leg_length, study.gravity)
@@ -262,5 +264,6 @@ def plot_parameter_study(study, axes=None):
     return raw_ax, scaled_ax
 
 
-__all__ = ["TITLES", "CONDITION_STYLES", "terrain_strip", "plot_terrain_strip", "strip_limits", "plot_prediction",
-           "prediction_limits", "plot_terrain_predictions", "plot_parameter_study"]
+__all__ = ["TITLES", "CONDITION_STYLES", "terrain_strip", "plot_terrain_strip", "strip_limits",
+           "plot_prediction", "prediction_limits", "plot_terrain_predictions",
+           "plot_parameter_study"]
