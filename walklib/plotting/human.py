@@ -1,7 +1,8 @@
 """Figures of the human data (paper Fig. 5).
 
 Data: O. Darici and A. D. Kuo, kuo-lab/uneventerrainexperiment (PNAS 2023, Dataset S2),
-CC BY 4.0; every figure that shows them must carry :data:`HUMAN_CREDIT`.
+CC BY 4.0: a figure that shows them is credited with :data:`HUMAN_CREDIT` (in the book, in
+its caption, with the licence linked).
 """
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from .colors import terrain_color
 
 #: Axis labels (with units) of the columns of :func:`walklib.datasets.load_human`.
 HUMAN_LABELS = {"time_s": "time $t$ (s)", "i": "step $i$", "speed_mps": "speed (m/s)"}
-#: The credit that every figure of the human data must carry (CC BY 4.0).
+#: The credit of a figure of the human data (CC BY 4.0), for captions and titles.
 HUMAN_CREDIT = "Data: O. Darici and A. D. Kuo, kuo-lab/uneventerrainexperiment (CC BY 4.0)"
 _CONTROL_TITLES = {f"control{k}": f"Control (set {k})" for k in (1, 2, 3)}
 
