@@ -14,7 +14,6 @@ Scores are read from the gradebook and the exported CSV, never from an exit stat
 from __future__ import annotations
 
 import csv
-import importlib.util
 import os
 import re
 import shutil
@@ -24,6 +23,9 @@ from pathlib import Path
 import nbformat
 import pytest
 import yaml
+
+from scripts import load_script
+
 
 # nbgrader's gradebook (SQLAlchemy) warns about its own session handling; not ours to fix.
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
@@ -53,11 +55,7 @@ MISTAKES = {
 
 
 def _load_demo_module():
-    path = COURSE / "demo_submissions.py"
-    spec = importlib.util.spec_from_file_location("demo_submissions", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script(str((COURSE / "demo_submissions.py").relative_to(ROOT)))
 
 
 def _read(path: Path):

@@ -1,21 +1,13 @@
 """Smoke test of benchmarks/bench_widgets.py: its cases name real controls of the explorers and
 its baselines produce a PNG (no timing assertions here)."""
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
 
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_widgets.py"
+from scripts import load_script
 
 
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("bench_widgets", BENCH)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+    return load_script("benchmarks/bench_widgets.py")
 
 
 def test_cases_name_real_controls(bench, data_dir):

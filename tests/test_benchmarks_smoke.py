@@ -1,24 +1,16 @@
 """Smoke test of the benchmarks: the SciPy SLSQP baseline of benchmarks/bench_plan.py solves
 the same problem as walklib (no timing assertions here)."""
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 import walklib
 
-BENCH_PLAN = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_plan.py"
+from scripts import load_script
 
 
 @pytest.fixture(scope="module")
 def bench_plan():
-    spec = importlib.util.spec_from_file_location("bench_plan", BENCH_PLAN)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up in sys.modules
-    spec.loader.exec_module(module)
-    return module
+    return load_script("benchmarks/bench_plan.py")
 
 
 @pytest.mark.parametrize("jacobian", ["scipy", "batched"])
@@ -41,10 +33,7 @@ def test_slsqp_baseline_reports_a_falling_start_as_failure(bench_plan):
 
 
 def test_bench_models_runs_every_model_on_the_same_problem():
-    spec = importlib.util.spec_from_file_location("bench_models", BENCH_PLAN.parent / "bench_models.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
+    module = load_script("benchmarks/bench_models.py")
     row = module.bench("U", repeats=1)
     assert set(row["models"]) == {"linear", "exact", "linear, S(v)", "exact, S(v)"}
     for name, walker in module.MODELS.items():
@@ -58,10 +47,7 @@ def test_bench_models_runs_every_model_on_the_same_problem():
 def test_scaling_benchmark_child_plans_what_walklib_plans():
     """benchmarks/bench_scaling.py measures plan() in a fresh process; the plan it times is the one
     walklib returns here (no timing assertions)."""
-    spec = importlib.util.spec_from_file_location(
-        "bench_scaling", Path(__file__).resolve().parents[1] / "benchmarks" / "bench_scaling.py")
-    bench_scaling = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench_scaling)
+    bench_scaling = load_script("benchmarks/bench_scaling.py")
     result = bench_scaling.measure_plan(40)
     from walklib.terrain import HEIGHT_UNIT, PROFILES
     changes = np.array([float(c) for c in PROFILES["C1"]]) * HEIGHT_UNIT

@@ -1,18 +1,14 @@
 """The book's Sphinx extension: offline JavaScript with a one-line fallback, buttons from one setting."""
 from __future__ import annotations
 
-import importlib.util
 import logging
-import sys
-from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("offline_assets", ROOT / "book/_ext/offline_assets.py")
-offline_assets = sys.modules["offline_assets"] = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(offline_assets)
+from scripts import load_script
+
+offline_assets = load_script("book/_ext/offline_assets.py")
 
 
 def fake_app(tmp_path):

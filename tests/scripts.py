@@ -1,0 +1,18 @@
+"""Importing the project's scripts that are not part of walklib (benchmarks, the book's extension)."""
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load_script(relative_path: str):
+    """Import ``ROOT / relative_path`` as a module named after the file (kept in ``sys.modules``,
+    where dataclasses look their module up)."""
+    path = ROOT / relative_path
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
