@@ -157,18 +157,53 @@ def horizon_sweep(terrain: Terrain | str, horizons=None, walker: Walker | None =
     plans: dict = {"full": full}
     rows = []
     for m in _progress(horizons, progress, f"horizons on {terrain.name}"):
-        # m >= N: the window covers the whole walk from the start, the full plan (horizon.py)
-        if m >= n:
-            p = Plan(full.steps.copy(), terrain, walker, "horizon", m, full.length_scale)
-        else:
-            p = plan(terrain, walker, strategy="horizon", horizon=m)
-        plans[m] = p
-        rows.append({"horizon": m, "total_work": p.total_work,
-                     "work_change_percent": p.work_change_percent,
-                     "work_per_step": p.total_work / len(p.steps),
-                     "corr_full": speed_correlation(p.steps.stride_speed, full.steps.stride_speed)})
-    table = pd.DataFrame(rows, columns=list(SWEEP_COLUMNS))
+        plans[m] = horizon_plan(full, m)
+        rows.append(sweep_row(plans[m], full))
+    table = sweep_table(rows)
     return (table, plans) if return_plans else table
+
+
+def horizon_plan(full: Plan, m: int) -> Plan:
+    """The receding-horizon plan with look-ahead ``m`` on the terrain and walker of ``full``
+    (the full-horizon plan), as :func:`horizon_sweep` makes it: a horizon ``m >= N`` is the
+    full plan itself (the window covers the whole walk from the start; horizon.py).
+
+    Examples
+    --------
+    >>> full = plan("U")
+    >>> horizon_plan(full, 4).horizon, horizon_plan(full, 13).total_work == full.total_work
+    (4, True)
+    """
+    if m >= len(full.terrain):
+        return Plan(full.steps.copy(), full.terrain, full.walker, "horizon", m, full.length_scale)
+    return plan(full.terrain, full.walker, strategy="horizon", horizon=m)
+
+
+def sweep_row(p: Plan, full: Plan) -> dict:
+    """The row of :func:`horizon_sweep`'s table for the horizon plan ``p`` (``SWEEP_COLUMNS``).
+
+    Examples
+    --------
+    >>> full = plan("U")
+    >>> row = sweep_row(horizon_plan(full, 13), full)
+    >>> row["horizon"], round(row["corr_full"], 6)
+    (13, 1.0)
+    """
+    return {"horizon": p.horizon, "total_work": p.total_work,
+            "work_change_percent": p.work_change_percent,
+            "work_per_step": p.total_work / len(p.steps),
+            "corr_full": speed_correlation(p.steps.stride_speed, full.steps.stride_speed)}
+
+
+def sweep_table(rows) -> pd.DataFrame:
+    """:func:`horizon_sweep`'s table from rows of :func:`sweep_row`, in the order given.
+
+    Examples
+    --------
+    >>> sweep_table([]).columns.tolist() == list(SWEEP_COLUMNS)
+    True
+    """
+    return pd.DataFrame(list(rows), columns=list(SWEEP_COLUMNS))
 
 
 #: Stride speeds that vary by less than this (sqrt(gL)) count as constant: their correlation is

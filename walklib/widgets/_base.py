@@ -7,8 +7,15 @@ An explorer is an ``ipywidgets.VBox`` with three attributes (the contract tested
 - ``plan``: the latest :class:`walklib.Plan` that could be made;
 - ``figure``: the live :class:`matplotlib.figure.Figure`.
 
-Setting a control's ``.value`` (from Python or in the browser) re-plans and redraws before it
-returns: the callbacks are plain synchronous traitlets observers, with no threads and no timers.
+Setting a control's ``.value`` from Python re-plans and redraws before it returns: the callbacks
+are plain synchronous traitlets observers, with no threads and no timers. Every re-plan goes
+through one "latest wins" queue (:meth:`Explorer._request`): at most one re-plan runs at a
+time, and a change that arrives while one runs is remembered (only the newest: a re-plan reads
+the controls as they are then) and run after it. A change from the browser (a slider being
+dragged: every slider updates continuously) is queued on the kernel's event loop instead of
+re-planning inside the message's handler, so that the changes the kernel receives back to back
+make one re-plan, with the last value. (ipywidgets' front end adds its own throttle: it keeps
+one message per control in flight and merges the values moved meanwhile into the next.)
 A setting that cannot be planned (a :class:`~walklib.PlanError`, or a ``ValueError`` or
 ``TypeError`` such as a ``None`` value) shows its message in the explorer, puts the controls back
 at the last setting that worked, and keeps that setting's plan and figure. While a change
@@ -28,6 +35,7 @@ page rendered without a kernel (the book's HTML) shows the executed state.
 """
 from __future__ import annotations
 
+import asyncio
 import base64
 import contextlib
 import html
@@ -77,6 +85,31 @@ BUSY = '<span style="color: #555;">&#x23F3; planning&hellip;</span>'
 DPI = 80
 #: PNG compression level (0-9): 1 makes files about 10 % larger than 9, and is faster.
 PNG_COMPRESSION = 1
+
+
+def from_browser(change) -> bool:
+    """Whether a traitlets ``change`` of a widget's ``value`` came from the browser: ipywidgets
+    sets such a value inside ``set_state``, which holds it in the widget's property lock.
+
+    Examples
+    --------
+    >>> slider = widgets.IntSlider()
+    >>> seen = []
+    >>> slider.observe(lambda change: seen.append(from_browser(change)), names="value")
+    >>> slider.value = 3                      # from Python
+    >>> slider.set_state({"value": 4})        # as a message from the browser is applied
+    >>> seen
+    [False, True]
+    """
+    owner = (change or {}).get("owner")
+    return "value" in getattr(owner, "_property_lock", {})
+
+
+def _running_loop():
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
 
 
 class ExplorerFigure(Figure):
@@ -215,6 +248,10 @@ class Explorer(widgets.VBox):
         self._holding = 0
         self._good: dict = {}
         self._initial: dict = {}
+        self._jobs: dict = {}         # the latest-wins queue: job -> None, in request order
+        self._draining = self._scheduled = False
+        #: How many re-plans the queue ran (a burst of changes from the browser makes fewer).
+        self.replans = 0
 
     @property
     def figure(self) -> Figure:
@@ -244,7 +281,42 @@ class Explorer(widgets.VBox):
 
     def _changed(self, change=None) -> None:
         if not self._holding:
-            self.update()
+            self._request(deferred=from_browser(change))
+
+    def _request(self, job=None, deferred: bool = False) -> None:
+        """Queue ``job`` (default :meth:`update`) in the latest-wins queue and run the queue.
+
+        A job already queued moves to the end instead of running twice; a job requested while
+        another runs runs after it. With ``deferred`` (a change from the browser) and an event
+        loop running in this thread (a kernel), the queue runs at the loop's next turn, after
+        the messages it already holds; otherwise at once, before this returns.
+        """
+        job = job or self.update
+        self._jobs.pop(job, None)
+        self._jobs[job] = None
+        if self._draining:
+            return
+        loop = _running_loop() if deferred else None
+        if loop is None:
+            self._drain()
+        elif not self._scheduled:
+            self._scheduled = True
+            self.status.value = BUSY
+            loop.call_soon(self._drain)
+
+    def _drain(self) -> None:
+        self._scheduled = False
+        if self._draining:
+            return
+        self._draining = True
+        try:
+            while self._jobs:
+                job = next(iter(self._jobs))
+                del self._jobs[job]
+                self.replans += 1
+                job()
+        finally:
+            self._draining = False
 
     def update(self) -> bool:
         """Re-plan from the controls and redraw; on a bad setting show why, put the controls
@@ -276,7 +348,7 @@ class Explorer(widgets.VBox):
     def reset(self) -> None:
         """Back to the explorer's first setting (the Reset button)."""
         self._restore(self._initial)
-        self.update()
+        self._request()
 
     def show_error(self, error: Exception) -> None:
         """Show ``error``'s message (never a traceback) and say that the last good plot is kept."""
