@@ -30,6 +30,7 @@ import gc
 import io
 import itertools
 import json
+import math
 import platform
 import statistics
 import sys
@@ -240,13 +241,49 @@ def construction(sizes=(25, 100, 400), baseline_up_to: int = 25) -> list[dict]:
     return rows
 
 
-def construction_markdown(rows) -> str:
+def horizon_construction(sizes=(25, 100, 400)) -> list[dict]:
+    """Seconds to make ``HorizonExplorer(Terrain.from_heights([0.05] * n))`` now (the first
+    view: every horizon if the sweep is short, else ``FIRST_VIEW_HORIZONS``) and as before
+    (the baseline: every horizon 2 .. 30 planned when made, ``EAGER_SWEEP_STEPS`` set to
+    infinity), solver caches emptied before each."""
+    from walklib import Terrain
+    from walklib.planning import nlp
+    from walklib.widgets import horizon_explorer
+    rows = []
+    eager = horizon_explorer.EAGER_SWEEP_STEPS
+    for n in sizes:
+        terrain = Terrain.from_heights([0.05] * n)
+        row = {"n": n}
+        for key, limit in (("baseline_s", math.inf), ("new_s", eager)):
+            horizon_explorer.EAGER_SWEEP_STEPS = limit
+            try:
+                nlp.CACHE.clear()
+                ipywidgets.Widget.close_all()
+                gc.collect()
+                start = time.perf_counter()
+                explorer = HorizonExplorer(terrain)
+                row[key] = time.perf_counter() - start
+                row[key.replace("_s", "_horizons")] = len(explorer.plans) - 1
+            finally:
+                horizon_explorer.EAGER_SWEEP_STEPS = eager
+        rows.append(row)
+    return rows
+
+
+def construction_markdown(rows, horizon_rows=()) -> str:
     lines = ["| uneven footfalls n | TerrainExplorer made (s) | baseline warm-up added (s) |",
              "|---|---|---|"]
     for r in rows:
         old = "not run (issue 15: 16.8 s at n = 100, > 390 s at n = 400)" if (
             r["baseline_s"] != r["baseline_s"]) else f"{r['baseline_s']:.2f}"
         lines.append(f"| {r['n']} | {r['new_s']:.2f} | {old} |")
+    if horizon_rows:
+        lines += ["", "| uneven footfalls n | HorizonExplorer made (s) | horizons planned | "
+                  "baseline: every horizon when made (s) | horizons planned |",
+                  "|---|---|---|---|---|"]
+        for r in horizon_rows:
+            lines.append(f"| {r['n']} | {r['new_s']:.2f} | {r['new_horizons']} | "
+                         f"{r['baseline_s']:.2f} | {r['baseline_horizons']} |")
     lines.append(f"\nLimit: n = 400 made within {CONSTRUCTION_LIMIT_S:.0f} s.")
     return "\n".join(lines)
 
@@ -258,10 +295,11 @@ def main(argv=None) -> int:
                         help="changes per control (default 15)")
     parser.add_argument("--json", metavar="PATH", help="also write all numbers as JSON")
     parser.add_argument("--construction", action="store_true",
-                        help="only time making TerrainExplorer for n = 25, 100, 400 footfalls")
+                        help="only time making TerrainExplorer and HorizonExplorer for "
+                        "n = 25, 100, 400 footfalls")
     args = parser.parse_args(argv)
     if args.construction:
-        print(construction_markdown(construction()))
+        print(construction_markdown(construction(), horizon_construction()))
         return 0
     repeats = args.repeats or (5 if args.quick else 15)
     if not os.environ.get("WALKLIB_DATA_DIR"):

@@ -341,11 +341,9 @@ def test_a_height_step_too_high_for_its_neighbours_snaps_back():
 def test_height_sliders_offer_what_the_walker_can_step_with_a_settable_step():
     limit = height_limit(Walker())
     assert limit < Walker().step_length * np.sin(Walker().alpha) < limit + HEIGHT_STEP
-    explorer = TerrainExplorer("U", height_step=0.005)
+    explorer = TerrainExplorer("U", height_step=0.01)
     slider = explorer.controls["height_0"]
-    assert (slider.min, slider.max, slider.step) == pytest.approx((-0.315, 0.315, 0.005))
-    # not while dragged: ipywidgets would send back 0.075 rounded to the 0.005 grid on render
-    assert not slider.continuous_update and explorer.controls["horizon"].continuous_update
+    assert (slider.min, slider.max, slider.step) == pytest.approx((-0.31, 0.31, 0.01))
     with pytest.raises(ValueError, match="height_step must be"):
         TerrainExplorer("U", height_step=0)
 

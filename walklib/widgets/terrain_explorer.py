@@ -12,19 +12,16 @@ from ..planning.plan import STRATEGIES, plan
 from ..plotting.explorers import line, plot_plan_panels, update_plan_panels
 from ..model.terrain import PAD, Terrain
 from ..model.walker import Walker
-from ._base import SETTING_ERRORS, Explorer, new_figure
+from ._base import SETTING_ERRORS, Explorer, from_browser, new_figure
+from .sliders import ExactFloatSlider
 
 #: The terrains the ``terrain`` control offers; "custom" is any other list of heights.
 PRESETS = ("U", "D", "UD", "D&UD", "P", "C1", "C2", "level")
 CUSTOM = "custom"
-#: Default resolution of the per-step height sliders (L; 1 cm for a 1 m leg).
-HEIGHT_STEP = 0.01
-#: Whether the float sliders (heights, speed, step length) re-plan while dragged. Not: with
-#: continuous updates, ipywidgets 8's slider view sends back, as soon as it is drawn, its value
-#: rounded to the slider's step (noUiSlider's "update" event), so that the paper's gait
-#: (1.2516 m/s) and the presets' heights (0.075 L on a 0.01 L grid) would change on their own.
-#: The integer horizon sliders, whose values are on their grid, update while dragged.
-FLOAT_SLIDERS_CONTINUOUS = False
+#: Default resolution of the per-step height sliders (L; 5 mm for a 1 m leg): the presets'
+#: heights (multiples of 0.025 L) are on its grid, which runs from ``-height_limit`` (a multiple
+#: of the step), so the sliders show them exactly.
+HEIGHT_STEP = 0.005
 #: Terrains up to this many footfalls are planned with every strategy when the explorer is made
 #: (their solvers built, so that the first change is quick); longer ones only as first shown.
 WARM_UP_STEPS = 40
@@ -100,8 +97,8 @@ def height_limit(walker: Walker, step: float = HEIGHT_STEP) -> float:
 
     Examples
     --------
-    >>> round(height_limit(Walker()), 2), round(height_limit(Walker(), 0.05), 2)
-    (0.31, 0.3)
+    >>> round(height_limit(Walker()), 3), round(height_limit(Walker(), 0.05), 2)
+    (0.315, 0.3)
     """
     return math.floor(walker.step_length * math.sin(walker.alpha) / step + 1e-9) * step
 
@@ -149,8 +146,10 @@ class TerrainExplorer(Explorer):
     ``speed`` (m/s) and ``step_length`` (m), the gait of
     ``Walker.from_si(speed, 1.0, step_length)``. The defaults are the paper's nominal gait.
     Editing the heights makes the terrain "custom" (so its title and summary say); choosing a
-    terrain by name in ``terrain`` restores it. The horizon slider re-plans while it is dragged;
-    the float sliders when they are let go (:data:`FLOAT_SLIDERS_CONTINUOUS`).
+    terrain by name in ``terrain`` restores it. Every slider re-plans while it is dragged
+    (through the explorer's latest-wins queue: the figure ends on the value let go); the float
+    sliders keep the values the explorer sets (the paper's gait, the terrain's heights) against
+    their view's rounding (:class:`~walklib.widgets.sliders.ExactFloatSlider`).
 
     Examples
     --------
@@ -202,16 +201,14 @@ class TerrainExplorer(Explorer):
             description="horizon m (steps)", continuous_update=True, style=wide,
             disabled=strategy != "horizon",
             layout=widgets.Layout(visibility="visible" if strategy == "horizon" else "hidden")))
-        self._observe("speed", widgets.FloatSlider(
+        self._observe("speed", ExactFloatSlider(
             value=units.to_si_speed(nominal.stride_speed, LEG_LENGTH), min=SPEED_LIMITS[0],
-            max=SPEED_LIMITS[1], step=0.01, readout_format=".2f",
-            continuous_update=FLOAT_SLIDERS_CONTINUOUS, description="speed (m/s)", style=wide,
-            layout=widgets.Layout(width="22em")))
-        self._observe("step_length", widgets.FloatSlider(
+            max=SPEED_LIMITS[1], step=0.01, readout_format=".2f", continuous_update=True,
+            description="speed (m/s)", style=wide, layout=widgets.Layout(width="22em")))
+        self._observe("step_length", ExactFloatSlider(
             value=nominal.step_length * LEG_LENGTH, min=STEP_LENGTH_LIMITS[0],
-            max=STEP_LENGTH_LIMITS[1], step=0.01, readout_format=".2f",
-            continuous_update=FLOAT_SLIDERS_CONTINUOUS, description="step length (m)",
-            style=wide, layout=widgets.Layout(width="22em")))
+            max=STEP_LENGTH_LIMITS[1], step=0.01, readout_format=".2f", continuous_update=True,
+            description="step length (m)", style=wide, layout=widgets.Layout(width="22em")))
         self.controls["strategy"].observe(self._strategy_changed, names="value")
         self.controls["terrain"].observe(self._preset_chosen, names="value")
         self.controls["heights"].observe(self._heights_typed, names="value")
@@ -274,9 +271,9 @@ class TerrainExplorer(Explorer):
             slider.close()
         sliders = sliders[:len(heights)]
         for k in range(len(sliders), len(heights)):
-            slider = widgets.FloatSlider(
+            slider = ExactFloatSlider(
                 step=self._step, orientation="vertical", description=f"i={k} (L)",
-                readout_format=".3f", continuous_update=FLOAT_SLIDERS_CONTINUOUS,
+                readout_format=".3f", continuous_update=True,
                 layout=widgets.Layout(height="170px", width="64px", min_width="64px"))
             slider.observe(self._slider_moved, names="value")
             self.controls[f"height_{k}"] = slider
@@ -328,7 +325,7 @@ class TerrainExplorer(Explorer):
             if name is None:
                 self.refuse(ValueError("no terrain chosen: choose one of the list."))
                 return
-        self.update()
+        self._request(deferred=from_browser(change))
 
     def _heights_typed(self, change) -> None:
         if self._holding:
@@ -341,7 +338,7 @@ class TerrainExplorer(Explorer):
             self.refuse(error)
             return
         self._set_heights(heights)
-        self.update()
+        self._request(deferred=from_browser(change))
 
     def _slider_moved(self, change) -> None:
         if self._holding:
@@ -351,7 +348,7 @@ class TerrainExplorer(Explorer):
             self.refuse(ValueError(f"a height must be a number, got {change['new']!r}."))
             return
         self._set_heights(heights)
-        self.update()
+        self._request(deferred=from_browser(change))
 
     def _strategy_changed(self, change) -> None:
         horizon = self.controls["horizon"]
