@@ -20,7 +20,7 @@ from browsing import ROOT, free_port, open_tab, screenshot
 
 import walklib
 from walklib import Terrain, Walker
-from walklib.widgets.terrain_explorer import parse_heights
+from walklib.widgets.terrain_explorer import HEIGHT_STEP, parse_heights
 
 START_TIMEOUT_S = 90      # Voila serving (first run imports walklib, casadi, matplotlib)
 RENDER_TIMEOUT_MS = 180_000   # the page: kernel start, imports, the sweep of HorizonExplorer
@@ -136,7 +136,7 @@ def test_height_by_keyboard_replans(app):
     after = state(page)
     raised = parse_heights(after["heights"])
     assert raised[2] > heights[2] and raised[:2] + raised[3:] == heights[:2] + heights[3:]
-    assert raised[2] - heights[2] == pytest.approx(0.01)    # one slider step, 1 cm
+    assert raised[2] - heights[2] == pytest.approx(HEIGHT_STEP)    # one slider step, 5 mm
     expected = walklib.plan(Terrain.from_heights(raised), Walker(), strategy="reactive")
     work, change = summary_numbers(expected)
     assert work in after["summary"] and change in after["summary"], (after["summary"], work, change)

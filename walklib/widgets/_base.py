@@ -25,7 +25,10 @@ In the browser, the figure's ``<img>`` runs a few lines of JavaScript when it lo
 (:data:`ON_LOAD`): in JupyterLab and Notebook 7 it marks the explorer
 ``data-lm-suppress-shortcuts`` and keeps its ``focusin`` and ``mousedown`` events from the
 notebook (which would make the cell active and take the focus), so that the arrow keys on a
-focused drop-down or slider change it instead of moving the notebook's cell; and on a page
+focused drop-down or slider change it instead of moving the notebook's cell. The mark goes on
+each focusable control too (and on those added later): Lumino matches a shortcut's selector
+(Notebook 7's ``... :focus``) on the focused element itself before it looks at the element's
+ancestors for the mark. And on a page
 without a kernel (the book's HTML, which
 embeds the widget state) it shows the explorer's "snapshot" notice and switches its controls off.
 
@@ -52,8 +55,10 @@ from ..errors import PlanError
 SETTING_ERRORS = (PlanError, ValueError, TypeError)
 #: Run by the figure's image when it loads, in the page (see the module's docstring).
 ON_LOAD = ("var e=this.closest('.walklib-explorer');if(!e)return;"
-           "e.setAttribute('data-lm-suppress-shortcuts','true');"
+           "var keys=()=>[e,...e.querySelectorAll('select,input,textarea,button,[tabindex]')]"
+           ".forEach(x=>x.setAttribute('data-lm-suppress-shortcuts','true'));keys();"
            "if(!e.dataset.walklibKeys){e.dataset.walklibKeys='1';"
+           "new MutationObserver(keys).observe(e,{subtree:true,childList:true});"
            "['focusin','mousedown'].forEach(t=>e.addEventListener(t,v=>v.stopPropagation()));}"
            "if(!document.querySelector("
            "'script[type=\"application/vnd.jupyter.widget-state+json\"]'))"
