@@ -7,6 +7,7 @@
 #   make app            serves the Playground chapter as a web app (Voila) on 127.0.0.1:$(APP_PORT),
 #                       for a class: APP_STUDENTS, APP_POOL, APP_IDLE_MINUTES (see below)
 #   make lab            opens the book in JupyterLab on 127.0.0.1:$(LAB_PORT), with the data set up
+#   make notebook       the same in Notebook 7
 #   make browser-check  builds the book, then checks it and the app in chromium (browser_check/)
 PYTHON ?= python3
 VENV   := .venv
@@ -35,10 +36,11 @@ APP_PORT ?= 8866
 APP_STUDENTS ?= 30
 APP_POOL ?= 4
 APP_IDLE_MINUTES ?= 60
-# Port of `make lab`.
+# Port of `make lab` and `make notebook`.
 LAB_PORT ?= 8888
 
-.PHONY: book test bench clean assignments grade demo-submissions app lab browser-check hub \
+.PHONY: book test bench clean assignments grade demo-submissions app lab notebook \
+	browser-check hub \
 	hub-proxy collect
 
 $(STAMP): requirements.txt pyproject.toml
@@ -73,13 +75,14 @@ app: $(STAMP)
 	    --VoilaConfiguration.default_pool_size=$(APP_POOL) \
 	    --MappingKernelManager.cull_idle_timeout=$$(( $(APP_IDLE_MINUTES) * 60 ))
 
-# JupyterLab on the book's notebooks (MyST rendered by jupyterlab-myst), the data found through
-# WALKLIB_DATA_DIR (exported above). It prints the address (with its token) to open.
+# JupyterLab (or Notebook 7) on the book's notebooks (MyST rendered by jupyterlab-myst), the data
+# found through WALKLIB_DATA_DIR (exported above). It prints the address (with its token) to open.
+JUPYTER_SERVE := --ServerApp.ip=127.0.0.1 --ServerApp.port=$(LAB_PORT) --ServerApp.port_retries=0 \
+	--ServerApp.root_dir=$(CURDIR) --no-browser $(if $(filter 0,$(shell id -u)),--allow-root)
 lab: $(STAMP)
-	$(BIN)/jupyter lab --ServerApp.ip=127.0.0.1 --ServerApp.port=$(LAB_PORT) \
-	    --ServerApp.port_retries=0 --ServerApp.root_dir=$(CURDIR) --no-browser \
-	    --LabApp.default_url=/lab/tree/book/step_to_step.ipynb \
-	    $(if $(filter 0,$(shell id -u)),--allow-root)
+	$(BIN)/jupyter lab $(JUPYTER_SERVE) --LabApp.default_url=/lab/tree/book/step_to_step.ipynb
+notebook: $(STAMP)
+	$(BIN)/jupyter notebook $(JUPYTER_SERVE) --JupyterNotebookApp.default_url=/tree/book
 
 browser-check: book
 	$(BIN)/python -m pytest -p no:xdist browser_check
