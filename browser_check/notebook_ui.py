@@ -210,3 +210,56 @@ def check_slider_keys(tab, name: str) -> None:
     expected = f"{0.05 + HEIGHT_STEP:.4f}".rstrip("0")        # hill's 0.05 L + one step
     assert out.split() == ["reactive", "custom", expected], out
     screenshot(tab, f"{name}-after-slider")
+
+
+def status(page) -> str:
+    return page.locator(EXPLORER).first.locator(".walklib-status").inner_text()
+
+
+def settled(page, quiet_ms: int = 1500, timeout_s: float = 30) -> str:
+    """Wait until the explorer's summary has not changed for ``quiet_ms`` and no busy sign
+    shows; return the summary."""
+    deadline, last, since = time.monotonic() + timeout_s, None, time.monotonic()
+    while time.monotonic() < deadline:
+        now = summary(page)
+        if now != last:
+            last, since = now, time.monotonic()
+        elif 1e3 * (time.monotonic() - since) >= quiet_ms and not status(page).strip():
+            return now
+        page.wait_for_timeout(100)
+    raise AssertionError(f"the explorer did not settle within {timeout_s} s")
+
+
+def check_speed_drag(tab, name: str) -> None:
+    """Drag the speed slider's handle with the mouse, right and part of the way back: the
+    summary changes while the button is still down (continuous update), and once let go the
+    figure, the summary and ``terrain_explorer.plan`` end on the value the slider shows (the
+    last one, not the farthest)."""
+    page = tab.page
+    slider = page.locator(EXPLORER).first.locator(".widget-hslider", has_text="speed")
+    handle = slider.locator(".noUi-handle")
+    handle.scroll_into_view_if_needed()
+    box, track = handle.bounding_box(), slider.locator(".noUi-target").bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    at = lambda fraction: track["x"] + fraction * track["width"]  # noqa: E731 (0.8..2.0 m/s)
+    before = {"summary": settled(page), "src": figure_src(page)}
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(at(0.75), y, steps=10)                         # about 1.7 m/s
+    try:
+        wait_for_change(page, before["summary"])       # re-planned while the button is down
+    finally:
+        page.mouse.move(at(0.55), y, steps=10)                     # back to about 1.46 m/s
+        page.mouse.up()
+    final = settled(page)
+    shown = slider.locator(".widget-readout").inner_text().strip()
+    assert final != before["summary"] and figure_src(page) != before["src"]
+    out = run_python(page, "c = terrain_explorer.controls; p = terrain_explorer.plan; "
+                           "from walklib import Walker; w = Walker.from_si(c['speed'].value, "
+                           "1.0, c['step_length'].value); print(f\"{c['speed'].value:.2f}\", "
+                           "p.walker == w, f'{p.total_work:.4f}')")
+    speed, same_walker, work = out.split()
+    assert speed == shown and 1.35 < float(shown) < 1.6, (shown, out)   # where it was let go
+    assert same_walker == "True", out
+    assert f"push-off work {work} MgL" in final, (work, final)   # the summary of that plan
+    screenshot(tab, f"{name}-after-drag")

@@ -12,7 +12,8 @@ import re
 
 import pytest
 
-from notebook_ui import check_dropdown_keys, check_slider_keys, jupyter_server, open_playground
+from notebook_ui import (check_dropdown_keys, check_slider_keys, check_speed_drag,
+                         jupyter_server, open_playground)
 
 
 @pytest.fixture(scope="module")
@@ -33,6 +34,10 @@ def test_arrow_keys_change_the_focused_dropdown_not_the_cell(lab):
 
 def test_arrow_keys_move_the_focused_slider(lab):
     check_slider_keys(lab, "lab")
+
+
+def test_dragging_a_slider_replans_while_dragged_and_ends_on_the_value_let_go(lab):
+    check_speed_drag(lab, "lab")
 
 
 #: A page error JupyterLab 4.7 raises now and then from jupyterlab-myst 2.7.0, which Lab lists

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import pytest
 
-from notebook_ui import check_dropdown_keys, check_slider_keys, jupyter_server, open_playground
+from notebook_ui import (check_dropdown_keys, check_slider_keys, check_speed_drag,
+                         jupyter_server, open_playground)
 
 
 @pytest.fixture(scope="module")
@@ -25,6 +26,10 @@ def test_arrow_keys_change_the_focused_dropdown_not_the_cell(notebook):
 
 def test_arrow_keys_move_the_focused_slider(notebook):
     check_slider_keys(notebook, "notebook")
+
+
+def test_dragging_a_slider_replans_while_dragged_and_ends_on_the_value_let_go(notebook):
+    check_speed_drag(notebook, "notebook")
 
 
 #: Page errors of Notebook 7.7.0's own bundle, not of walklib: "schema" is raised as the
