@@ -1,9 +1,14 @@
-"""Helpers of the browser checks: where things are, a tab that records what it did, screenshots."""
+"""Helpers of the browser checks: where things are, servers started and stopped, a tab that
+records what it did, screenshots."""
 from __future__ import annotations
 
 import os
 import re
+import signal
 import socket
+import subprocess
+import time
+import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,6 +26,42 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def wait_until_serving(process, url: str, name: str, timeout_s: float) -> None:
+    """Wait until ``url`` answers HTTP (any status: the server is up) while ``process`` runs.
+
+    Raises
+    ------
+    RuntimeError
+        Naming ``name``, if the process exits first or ``timeout_s`` passes.
+    """
+    deadline = time.monotonic() + timeout_s
+    while True:
+        if process.poll() is not None:
+            raise RuntimeError(f"{name} exited with status {process.returncode}")
+        try:
+            with urllib.request.urlopen(url, timeout=2):
+                return
+        except OSError as error:
+            if getattr(error, "code", None):
+                return
+        if time.monotonic() > deadline:
+            raise RuntimeError(f"{name} did not serve {url} within {timeout_s:.0f} s")
+        time.sleep(0.5)
+
+
+def stop_group(process, timeout_s: float = 20) -> None:
+    """SIGTERM to ``process``'s own process group (a server started with
+    ``start_new_session=True``, and its kernels), then SIGKILL if it has not ended."""
+    if process.poll() is not None:
+        return
+    os.killpg(process.pid, signal.SIGTERM)
+    try:
+        process.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait(timeout=10)
 
 
 @dataclass

@@ -8,18 +8,16 @@ processes, and the memory is the resident set size of the server and its kernels
 from __future__ import annotations
 
 import asyncio
-import os
-import signal
 import statistics
 import subprocess
 import time
-import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import psutil
 
-from browsing import CHROMIUM, CHROMIUM_ARGS, LOCAL, ROOT, free_port
+from browsing import (CHROMIUM, CHROMIUM_ARGS, LOCAL, ROOT, free_port, stop_group,
+                      wait_until_serving)
 
 #: The page has rendered when the three explorers' figures are images that have loaded.
 RENDERED = ("document.querySelectorAll('.walklib-explorer .walklib-figure img').length >= 3 && "
@@ -82,13 +80,7 @@ class Server:
 
     def stop(self) -> None:
         """SIGTERM to the server's own process group (make, voila and its kernels), then KILL."""
-        if self.process.poll() is None:
-            os.killpg(self.process.pid, signal.SIGTERM)
-            try:
-                self.process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.process.pid, signal.SIGKILL)
-                self.process.wait(timeout=10)
+        stop_group(self.process, timeout_s=30)
 
 
 def start_server(settings: dict | None = None, log_name: str = "app-class.log") -> Server:
@@ -102,21 +94,12 @@ def start_server(settings: dict | None = None, log_name: str = "app-class.log") 
                                     *args], cwd=ROOT, stdout=out, stderr=subprocess.STDOUT,
                                    start_new_session=True)
     server = Server(process, f"http://127.0.0.1:{port}/", log)
-    deadline = time.monotonic() + START_TIMEOUT_S
-    while True:
-        if process.poll() is not None:
-            raise RuntimeError(f"`make app` exited with status {process.returncode}:\n"
-                               + server.log_text()[-3000:])
-        try:
-            with urllib.request.urlopen(server.url + "voila/static/", timeout=2):
-                return server
-        except OSError as error:
-            if getattr(error, "code", None):      # any HTTP answer: the server is up
-                return server
-        if time.monotonic() > deadline:
-            server.stop()
-            raise RuntimeError(f"`make app` did not serve {server.url} in {START_TIMEOUT_S} s")
-        time.sleep(0.5)
+    try:
+        wait_until_serving(process, server.url + "voila/static/", "`make app`", START_TIMEOUT_S)
+    except RuntimeError as error:
+        server.stop()
+        raise RuntimeError(f"{error}:\n{server.log_text()[-3000:]}") from None
+    return server
 
 
 def wait_for_kernels(server: Server, count: int, timeout: float) -> float:
@@ -269,18 +252,24 @@ async def close_tab(page, context) -> None:
 KERNEL_ID = "JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId"
 
 
+async def _first_render(page, url, student: Student, render_timeout_ms: int) -> None:
+    """Open the app in ``page`` and wait for its figures; record the student's first render,
+    when the page was served and its kernel."""
+    start = time.monotonic()
+    await page.goto(url, timeout=render_timeout_ms)
+    await page.wait_for_function(RENDERED, timeout=render_timeout_ms)
+    student.first_render_s = time.monotonic() - start
+    student.served_s = await page.evaluate(
+        "performance.getEntriesByType('navigation')[0].responseEnd / 1000")
+    student.kernels.append(await page.evaluate(KERNEL_ID))
+
+
 async def _student(browser, url, student: Student, opened: asyncio.Barrier, changed,
                    render_timeout_ms: int, strategy: str):
     context = await _context(browser)
     page = await context.new_page()
     try:
-        start = time.monotonic()
-        await page.goto(url, timeout=render_timeout_ms)
-        await page.wait_for_function(RENDERED, timeout=render_timeout_ms)
-        student.first_render_s = time.monotonic() - start
-        student.served_s = await page.evaluate(
-            "performance.getEntriesByType('navigation')[0].responseEnd / 1000")
-        student.kernels.append(await page.evaluate(KERNEL_ID))
+        await _first_render(page, url, student, render_timeout_ms)
     except Exception as error:  # noqa: BLE001 (recorded, reported by the test)
         student.error = f"first render: {error}"
     await opened.wait()          # every student has the page: now all change at once
@@ -306,13 +295,7 @@ async def _reloads(browser, url, student: Student, count: int, render_timeout_ms
     (1.5 s apart, not waiting for the figures), waits for the last one and closes the tab."""
     context = await _context(browser)
     page = await context.new_page()
-    start = time.monotonic()
-    await page.goto(url, timeout=render_timeout_ms)
-    await page.wait_for_function(RENDERED, timeout=render_timeout_ms)
-    student.first_render_s = time.monotonic() - start
-    student.served_s = await page.evaluate(
-        "performance.getEntriesByType('navigation')[0].responseEnd / 1000")
-    student.kernels.append(await page.evaluate(KERNEL_ID))
+    await _first_render(page, url, student, render_timeout_ms)
     for _ in range(count):
         await page.reload(timeout=render_timeout_ms)
         await page.wait_for_timeout(1500)

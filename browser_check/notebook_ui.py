@@ -1,18 +1,12 @@
-"""The Playground in JupyterLab and Notebook 7, as a student uses it: one server, one page, and the
-keyboard checks both front ends share (``test_lab.py``, ``test_notebook.py``).
+"""Helpers of ``test_jupyter.py``: the Playground in JupyterLab or Notebook 7, as a student opens
+it, and what the tests read from the page.
 
-:func:`jupyter_server` starts ``jupyter lab`` or ``jupyter notebook`` (the venv's) on a free port
-of 127.0.0.1 with a token, its workspace, runtime and settings files (autosave off) in a
-temporary folder, serving a copy of ``book/`` there (so that nothing the test adds is saved into
-the checkout), and stops it (its process group only). :func:`open_playground` opens ``book/playground.ipynb`` there, runs
-all its cells (Run > Run All Cells) and waits for the three explorers' figures.
-
-The keyboard checks change the terrain explorer's strategy (ArrowDown on the focused drop-down)
-and a step's height (ArrowUp on the focused slider handle) with the keyboard only. Each key
-must change the control, not move the notebook's active cell; the figure and
-``terrain_explorer.plan`` (read back by running a new cell) must follow. Tab from the drop-down
-must skip the horizon slider, which the strategy does not use (where the focus goes next is the
-front end's choice).
+:func:`jupyter_server` starts ``jupyter lab`` or ``jupyter notebook`` (the venv's) on a free
+port of 127.0.0.1 with a token, its workspace, runtime and settings files (autosave off) in a
+temporary folder, serving a copy of ``book/`` there (so that nothing the test adds is saved
+into the checkout), and stops it (its process group only). :func:`open_playground` opens
+``book/playground.ipynb`` there, runs all its cells (Run > Run All Cells) and waits for the
+three explorers' figures.
 """
 from __future__ import annotations
 
@@ -21,18 +15,14 @@ import os
 import re
 import secrets
 import shutil
-import signal
 import subprocess
 import tempfile
 import time
-import urllib.request
 from pathlib import Path
 
 import pytest
 
-from browsing import ROOT, free_port, open_tab, screenshot
-
-from walklib.widgets.terrain_explorer import HEIGHT_STEP
+from browsing import ROOT, free_port, open_tab, screenshot, stop_group, wait_until_serving
 
 START_TIMEOUT_S = 90
 RUN_TIMEOUT_MS = 150_000
@@ -72,26 +62,14 @@ def jupyter_server(kind: str):
         cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     base = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + START_TIMEOUT_S
-        while True:
-            if process.poll() is not None:
-                pytest.fail(f"jupyter {command} exited with {process.returncode} "
-                            f"(_build/{kind}.log)")
-            try:
-                with urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2):
-                    break
-            except OSError:
-                if time.monotonic() > deadline:
-                    pytest.fail(f"jupyter {command} did not answer within {START_TIMEOUT_S} s")
-                time.sleep(0.5)
+        try:
+            wait_until_serving(process, f"{base}/api/status?token={token}", f"jupyter {command}",
+                               START_TIMEOUT_S)
+        except RuntimeError as error:
+            pytest.fail(f"{error} (_build/{kind}.log)")
         yield f"{base}/{tree}/book/playground.ipynb?token={token}"
     finally:
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGTERM)     # the server and its kernel: our group only
-            try:
-                process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.killpg(process.pid, signal.SIGKILL)
+        stop_group(process)                     # the server and its kernel: our group only
         log.close()
         shutil.rmtree(home, ignore_errors=True)
 
@@ -176,42 +154,6 @@ def press_on(page, target, key: str) -> dict:
     return before
 
 
-def check_dropdown_keys(tab, name: str) -> None:
-    """ArrowDown on the strategy drop-down chooses "reactive"; then Tab skips the horizon."""
-    page = tab.page
-    explorer = page.locator(EXPLORER).first
-    select = explorer.locator(".widget-dropdown", has_text="strategy").locator("select")
-    before = press_on(page, select, "ArrowDown")
-    assert select.input_value() == "reactive", (
-        explorer.get_attribute("data-lm-suppress-shortcuts"),
-        page.evaluate("document.activeElement.outerHTML.slice(0, 200)"),
-        explorer.locator(".walklib-figure").inner_html()[-400:])
-    assert active_cell(page) == before["cell"], "ArrowDown moved the notebook's active cell"
-    assert "reactive" in summary(page) and figure_src(page) != before["src"]
-    # Tab skips the horizon slider (hidden: "reactive" does not use it)
-    page.keyboard.press("Tab")
-    focused = page.evaluate("(document.activeElement.closest('.widget-slider') || {}).innerText"
-                            " || document.activeElement.tagName")
-    assert "horizon" not in focused, f"Tab reached the unused horizon slider: {focused}"
-    screenshot(tab, f"{name}-after-dropdown")
-
-
-def check_slider_keys(tab, name: str) -> None:
-    """ArrowUp on the first height slider raises that step by one slider step (after
-    :func:`check_dropdown_keys`, with the strategy "reactive")."""
-    page = tab.page
-    handle = page.locator(EXPLORER).first.locator(".widget-vslider", has_text="i=0").locator(
-        ".noUi-handle")
-    before = press_on(page, handle, "ArrowUp")
-    assert active_cell(page) == before["cell"], "ArrowUp moved the notebook's active cell"
-    assert figure_src(page) != before["src"]
-    out = run_python(page, "p = terrain_explorer.plan; print(p.strategy, p.terrain_name, "
-                           "round(float(p.terrain.heights[p.terrain.pad]), 4))")
-    expected = f"{0.05 + HEIGHT_STEP:.4f}".rstrip("0")        # hill's 0.05 L + one step
-    assert out.split() == ["reactive", "custom", expected], out
-    screenshot(tab, f"{name}-after-slider")
-
-
 def status(page) -> str:
     return page.locator(EXPLORER).first.locator(".walklib-status").inner_text()
 
@@ -228,38 +170,3 @@ def settled(page, quiet_ms: int = 1500, timeout_s: float = 30) -> str:
             return now
         page.wait_for_timeout(100)
     raise AssertionError(f"the explorer did not settle within {timeout_s} s")
-
-
-def check_speed_drag(tab, name: str) -> None:
-    """Drag the speed slider's handle with the mouse, right and part of the way back: the
-    summary changes while the button is still down (continuous update), and once let go the
-    figure, the summary and ``terrain_explorer.plan`` end on the value the slider shows (the
-    last one, not the farthest)."""
-    page = tab.page
-    slider = page.locator(EXPLORER).first.locator(".widget-hslider", has_text="speed")
-    handle = slider.locator(".noUi-handle")
-    handle.scroll_into_view_if_needed()
-    box, track = handle.bounding_box(), slider.locator(".noUi-target").bounding_box()
-    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    at = lambda fraction: track["x"] + fraction * track["width"]  # noqa: E731 (0.8..2.0 m/s)
-    before = {"summary": settled(page), "src": figure_src(page)}
-    page.mouse.move(x, y)
-    page.mouse.down()
-    page.mouse.move(at(0.75), y, steps=10)                         # about 1.7 m/s
-    try:
-        wait_for_change(page, before["summary"])       # re-planned while the button is down
-    finally:
-        page.mouse.move(at(0.55), y, steps=10)                     # back to about 1.46 m/s
-        page.mouse.up()
-    final = settled(page)
-    shown = slider.locator(".widget-readout").inner_text().strip()
-    assert final != before["summary"] and figure_src(page) != before["src"]
-    out = run_python(page, "c = terrain_explorer.controls; p = terrain_explorer.plan; "
-                           "from walklib import Walker; w = Walker.from_si(c['speed'].value, "
-                           "1.0, c['step_length'].value); print(f\"{c['speed'].value:.2f}\", "
-                           "p.walker == w, f'{p.total_work:.4f}')")
-    speed, same_walker, work = out.split()
-    assert speed == shown and 1.35 < float(shown) < 1.6, (shown, out)   # where it was let go
-    assert same_walker == "True", out
-    assert f"push-off work {work} MgL" in final, (work, final)   # the summary of that plan
-    screenshot(tab, f"{name}-after-drag")

@@ -7,16 +7,12 @@ what ``walklib.plan`` gives for the setting read back from the page.
 """
 from __future__ import annotations
 
-import os
 import re
-import signal
 import subprocess
-import time
-import urllib.request
 
 import pytest
 
-from browsing import ROOT, free_port, open_tab, screenshot
+from browsing import ROOT, free_port, open_tab, screenshot, stop_group, wait_until_serving
 
 import walklib
 from walklib import Terrain, Walker
@@ -37,27 +33,13 @@ def app_url():
                                start_new_session=True)
     url = f"http://127.0.0.1:{port}/"
     try:
-        deadline = time.monotonic() + START_TIMEOUT_S
-        while True:
-            if process.poll() is not None:
-                pytest.fail(f"`make app` exited with status {process.returncode} "
-                            "(see _build/app.log)")
-            try:
-                with urllib.request.urlopen(url + "voila/static/", timeout=2):
-                    break
-            except OSError as error:
-                if getattr(error, "code", None):      # any HTTP answer: the server is up
-                    break
-                if time.monotonic() > deadline:
-                    pytest.fail(f"`make app` did not serve {url} within {START_TIMEOUT_S} s")
-                time.sleep(0.5)
+        try:
+            wait_until_serving(process, url + "voila/static/", "`make app`", START_TIMEOUT_S)
+        except RuntimeError as error:
+            pytest.fail(f"{error} (see _build/app.log)")
         yield url
     finally:
-        os.killpg(process.pid, signal.SIGTERM)     # make, voila and its kernels: our group only
-        try:
-            process.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
+        stop_group(process)                     # make, voila and its kernels: our group only
         log.close()
 
 
