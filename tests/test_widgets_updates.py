@@ -15,6 +15,7 @@ from walklib.planning import sweep
 from walklib.plotting.explorers import line
 from walklib.widgets import HorizonExplorer, TerrainExplorer
 from walklib.widgets import horizon_explorer as he
+from walklib.widgets._base import COALESCE_S
 from walklib.widgets.terrain_explorer import PRESETS, summary_text, uneven_heights
 from test_widgets import assert_same_plan, si_walker
 
@@ -99,8 +100,7 @@ def test_a_burst_of_changes_from_the_browser_makes_fewer_plans_and_ends_on_the_l
         for value in SPEEDS:       # as the kernel applies 30 queued comm messages in a row
             speed.set_state({"value": value})
         assert explorer.replans == before, "re-planned inside the message handler"
-        for _ in range(3):
-            await asyncio.sleep(0)  # the loop's next turns: the queue runs
+        await asyncio.sleep(3 * COALESCE_S)      # the queue runs once, after the burst
         return explorer.replans - before
 
     ran = asyncio.run(burst())

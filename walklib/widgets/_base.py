@@ -8,14 +8,15 @@ An explorer is an ``ipywidgets.VBox`` with three attributes (the contract tested
 - ``figure``: the live :class:`matplotlib.figure.Figure`.
 
 Setting a control's ``.value`` from Python re-plans and redraws before it returns: the callbacks
-are plain synchronous traitlets observers, with no threads and no timers. Every re-plan goes
-through one "latest wins" queue (:meth:`Explorer._request`): at most one re-plan runs at a
-time, and a change that arrives while one runs is remembered (only the newest: a re-plan reads
-the controls as they are then) and run after it. A change from the browser (a slider being
-dragged: every slider updates continuously) is queued on the kernel's event loop instead of
-re-planning inside the message's handler, so that the changes the kernel receives back to back
-make one re-plan, with the last value. (ipywidgets' front end adds its own throttle: it keeps
-one message per control in flight and merges the values moved meanwhile into the next.)
+are plain synchronous traitlets observers, with no threads. Every re-plan goes through one
+"latest wins" queue (:meth:`Explorer._request`): at most one re-plan runs at a time, and a
+change that arrives while one runs is remembered (only the newest: a re-plan reads the controls
+as they are then) and run after it. A change from the browser (every slider updates while it is
+dragged) does not re-plan inside its message's handler: the queue runs :data:`COALESCE_S` later
+on the kernel's event loop, so that the changes the kernel has received meanwhile (ipykernel
+handles one message per turn of its loop) make one re-plan, with the last value. ipywidgets'
+front end adds its own throttle: it keeps one message per control in flight until the kernel
+is idle again, and merges the values moved meanwhile into the next one.
 A setting that cannot be planned (a :class:`~walklib.PlanError`, or a ``ValueError`` or
 ``TypeError`` such as a ``None`` value) shows its message in the explorer, puts the controls back
 at the last setting that worked, and keeps that setting's plan and figure. While a change
@@ -83,6 +84,9 @@ STATIC_NOTICE = (
     "explorer shows the setting it was executed with. To play with it, open this chapter in "
     "Jupyter (<code>make lab</code>, or a launch button at the top of the page when the book "
     "has one) or run the app (<code>make app</code>).</div>")
+#: How long (s) a change from the browser waits for the changes behind it before the explorer
+#: re-plans (once, with the newest): the kernel dispatches a queued message in about 1 ms.
+COALESCE_S = 0.02
 #: The busy sign shown while a change re-plans.
 BUSY = '<span style="color: #555;">&#x23F3; planning&hellip;</span>'
 
@@ -293,8 +297,8 @@ class Explorer(widgets.VBox):
 
         A job already queued moves to the end instead of running twice; a job requested while
         another runs runs after it. With ``deferred`` (a change from the browser) and an event
-        loop running in this thread (a kernel), the queue runs at the loop's next turn, after
-        the messages it already holds; otherwise at once, before this returns.
+        loop running in this thread (a kernel), the queue runs :data:`COALESCE_S` later, after
+        the messages the kernel holds by then; otherwise at once, before this returns.
         """
         job = job or self.update
         self._jobs.pop(job, None)
@@ -307,7 +311,7 @@ class Explorer(widgets.VBox):
         elif not self._scheduled:
             self._scheduled = True
             self.status.value = BUSY
-            loop.call_soon(self._drain)
+            loop.call_later(COALESCE_S, self._drain)
 
     def _drain(self) -> None:
         self._scheduled = False
