@@ -56,6 +56,8 @@ class ExactFloatSlider(widgets.FloatSlider):
     """
 
     def set_state(self, sync_data):
+        """Apply a state from the browser, without a ``value`` that only rounds the current one
+        (:func:`is_rounding_echo`)."""
         if "value" in sync_data and is_rounding_echo(sync_data["value"], self.value, self.step):
             sync_data = {key: value for key, value in sync_data.items() if key != "value"}
         super().set_state(sync_data)
