@@ -37,12 +37,15 @@ STUDENTS = ("solutions", "blank", "wrong")
 
 # One plausible mistake per assignment: (solution cell, correct code, wrong code), and the
 # graded cells it must fail (all others pass). The cells are the ones whose checks cover
-# that code; A2's mistake passes every visible test and only a hidden test catches it.
+# that code, and only those: later parts built on it are checked again on correct versions
+# (checks.fair), so that one mistake costs its own points. A1's and A3's mistakes are in an
+# early part that later parts use; A2's passes every visible test and only a hidden test
+# catches it.
 MISTAKES = {
-    "a1_step_map": dict(  # the collision's work with the wrong sign: dissipation as positive
-        cell="eq1", right="return (v_plus**2 - v_minus**2) / 2 - u",
-        wrong="return (v_minus**2 - v_plus**2) / 2 + u",
-        fails={"test_collision"}, message="the collision work should be negative"),
+    "a1_step_map": dict(  # eq 1 with the impulse sqrt(u), not sqrt(2 u): used by Parts 5 and 6
+        cell="eq1", right="np.sqrt(2 * u) * np.sin(2 * alpha)",
+        wrong="np.sqrt(u) * np.sin(2 * alpha)",
+        fails={"test_eq1"}, message="the push-off impulse is sqrt(2 u), not u"),
     "a2_terrain_design": dict(  # extra work in percent of nominal work, not of the full plan's
         cell="horizons", right="excess[m] = 100 * (p.total_work / full.total_work - 1)",
         wrong="excess[m] = 100 * (p.total_work - full.total_work) / p.nominal_work",
@@ -50,7 +53,7 @@ MISTAKES = {
     "a3_model_vs_humans": dict(  # one mean for all subjects instead of one per subject
         cell="fluct", right="human_fluct = speeds - speeds.mean(axis=0)",
         wrong="human_fluct = speeds - speeds.mean()",
-        fails={"test_fluct", "test_correlation"}, message="each subject"),
+        fails={"test_fluct"}, message="each subject"),
 }
 
 
@@ -237,6 +240,18 @@ def test_a_plausible_mistake_gets_partial_credit(course):
         messages = " ".join(e.evalue for cell in mistake["fails"]
                             for e in _errors(course["root"], "wrong", name)[cell])
         assert mistake["message"] in messages, messages
+
+
+def test_later_parts_built_on_the_mistake_keep_their_points_and_say_why(course):
+    # A1's wrong eq 1 feeds Parts 5 and 6, A3's wrong fluctuations feed Parts 4 and 5: those
+    # pass (test above) because they are checked again on correct earlier parts, and the
+    # feedback says so under each of them.
+    for name, parts in (("a1_step_map", ("Part 5 (nominal gait)", "Part 5 (step map)")),
+                        ("a3_model_vs_humans", ("Part 4 (correlation)",))):
+        feedback = (course["root"] / "feedback" / "wrong" / name / f"{name}.html").read_text()
+        for part in parts:
+            assert re.search(re.escape(part) + r"(, hidden test)?: right with correct versions "
+                             r"of [a-z_, ]+ \(the mistake is in an earlier part\)", feedback), part
 
 
 def test_exported_csv_gradebook_matches_the_scores(course):

@@ -69,3 +69,87 @@ def test_a_false_condition_gives_its_words_and_hint():
     with pytest.raises(AssertionError) as info:
         checks.true(np.array([True, False]), "all speeds should be positive", hint="look at v-")
     assert str(info.value) == "all speeds should be positive\nHint: look at v-"
+
+
+# ---- partial credit: checks.fair --------------------------------------------------------
+
+def _notebook(*cells):
+    """A namespace that ran ``cells`` in order, with IPython's history ``In`` as Jupyter keeps it."""
+    ns = {"checks": checks, "np": np, "In": [""]}
+    for source in cells:
+        ns["In"].append(source)
+        try:
+            exec(source, ns)
+        except Exception:  # a student's cell that fails: later cells still run
+            pass
+    return ns
+
+
+REGISTER = "checks.reference(double=lambda x: 2 * x, start=1.0)"
+WRONG_DOUBLE = "def double(x):\n    return x + 1"
+LATER = "def quadruple(x):\n    return double(double(x))"
+CHECK_LATER = ('checks.fair(lambda: checks.close(quadruple(3), 12, "quadruple(3)"), '
+               '"Part 2", where="`quadruple`", uses=("double",))')
+
+
+def _run(ns, source):
+    ns["In"].append(source)
+    exec(source, ns)
+
+
+def test_fair_keeps_the_points_of_a_later_part_built_on_a_wrong_earlier_one(capsys):
+    ns = _notebook(REGISTER, WRONG_DOUBLE, LATER)
+    _run(ns, CHECK_LATER)  # quadruple(3) is 5 with the wrong double: passes on the correct one
+    assert capsys.readouterr().out == ("Part 2: right with correct versions of double (the "
+                                       "mistake is in an earlier part).\n")
+    assert ns["double"](3) == 4  # the student's own version is back
+    assert "__walklib_checks_references__" in ns and ns["quadruple"](3) == 5
+
+
+def test_fair_fails_a_later_part_that_is_wrong_itself_with_the_second_runs_message():
+    ns = _notebook(REGISTER, WRONG_DOUBLE, "def quadruple(x):\n    return double(x) + 1")
+    with pytest.raises(checks.CheckFailed) as failed:
+        _run(ns, CHECK_LATER)
+    # 2 * 3 + 1 = 7 with the correct double (the student's own double gives 5)
+    assert str(failed.value) == ("Part 2: quadruple(3) is 7, expected 12 (to within 1.2e-08)"
+                                 "\nWhere to look: `quadruple`.")
+
+
+def test_fair_without_registered_versions_is_a_plain_task(capsys):
+    ns = _notebook(WRONG_DOUBLE, LATER)  # a student's own run: the hidden tests are not there
+    with pytest.raises(checks.CheckFailed, match=r"^Part 2: quadruple\(3\) is 5, expected 12"):
+        _run(ns, CHECK_LATER)
+    assert capsys.readouterr().out == ""
+
+
+def test_fair_runs_again_the_cells_of_a_parts_results_and_what_they_lack():
+    # Part 1 (start) is blank, so the cell of Part 2 failed before it set `total`, and the
+    # cell of Part 3 failed for want of `total`. Part 3 is checked on the correct `start`:
+    # its cell runs again, and first the cell of Part 2 that sets `total`.
+    ns = _notebook(REGISTER, "raise NotImplementedError()  # start = ...",
+                   "total = start + 1", "final = 10 * total")
+    assert "total" not in ns and "final" not in ns
+    _run(ns, 'checks.fair(lambda: checks.close(final, 20.0, "final"), "Part 3", '
+             'where="`final`", uses=("start",), own=("final",))')
+    assert "total" not in ns and "final" not in ns and "start" not in ns  # all restored
+
+
+def test_fair_does_not_rerun_what_passes_the_first_time():
+    ns = _notebook(REGISTER, "calls = []\ndef part():\n    calls.append(1)\n    return 2")
+    _run(ns, 'checks.fair(lambda: checks.close(part(), 2, "part()"), "P", where="w", '
+             'uses=("double",))')
+    assert ns["calls"] == [1]
+
+
+def test_a_failed_check_shows_its_message_under_the_cell_in_jupyter():
+    """IPython's run_code discards what a custom exception handler returns: the handler of
+    CheckFailed must show the error itself, once, or a student sees nothing under the cell."""
+    import nbformat
+    from nbclient import NotebookClient
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+        "from walklib import checks\nwith checks.task('Part 1', where='`f`'):\n    1 / 0")])
+    NotebookClient(nb, timeout=60, allow_errors=True, kernel_name="python3").execute()
+    (error,) = nb.cells[0].outputs
+    message = "Part 1: the code raised ZeroDivisionError: division by zero\nWhere to look: `f`."
+    assert error.output_type == "error" and error.ename == "CheckFailed"
+    assert error.evalue == message and error.traceback == ["CheckFailed: " + message]

@@ -102,6 +102,7 @@ def test_plan_errors():
     with pytest.raises(PlanError, match=r"the walker cannot reach mid-stance after footfall i=1 of terrain 'P'") as e:
         plan("P", strategy="none")
     assert e.value.status == "fell back" and "min-work" in e.value.hint
+    assert e.value.footfall == 1  # the footfall the message names, for programs to read
 
 
 def test_solver_failure_is_a_plan_error_with_status():

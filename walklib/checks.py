@@ -11,6 +11,10 @@ unfinished or broken student code (``NotImplementedError`` left by nbgrader,
 ``NameError`` from a cell that was not run, any other exception) into the same
 kind of message.
 
+A part that builds on earlier parts runs its checks with :func:`fair`: when the grader has
+registered correct versions of those earlier parts (:func:`reference`, in hidden tests), a
+part that fails is checked again on them, so that one mistake costs its own points only.
+
 Examples
 --------
 >>> with task("Part 1 (eq 1)", where="the cell under Part 1"):
@@ -33,7 +37,7 @@ import types
 
 import numpy as np
 
-__all__ = ["task", "close", "true", "own_code", "CheckFailed"]
+__all__ = ["task", "close", "true", "own_code", "reference", "fair", "CheckFailed"]
 
 
 class CheckFailed(AssertionError):
@@ -41,7 +45,16 @@ class CheckFailed(AssertionError):
 
 
 def _message_only(shell, etype, value, tb, tb_offset=None):
-    return [f"{etype.__name__}: {value}"]
+    """IPython's handler of :class:`CheckFailed`: the message alone, shown as the cell's error.
+
+    IPython's ``run_code`` calls a custom handler and discards what it returns, so the
+    handler shows the error itself (else a failed check shows nothing under the cell);
+    ``showtraceback`` (``%tb``) shows what it returns.
+    """
+    stb = [f"{etype.__name__}: {value}"]
+    if sys._getframe(2).f_code.co_name != "showtraceback":
+        shell._showtraceback(etype, value, stb)
+    return stb
 
 
 def _show_messages_in_ipython() -> None:
@@ -265,8 +278,9 @@ _TRUSTED: set = set()
 TEST_CELL_MARKS = ("# Tests", "# Hidden tests")
 
 
-def _assignments(name: str, history) -> list:
-    """The statements of the last notebook cell that sets ``name`` and that touch it."""
+def _cell_setting(name: str, history):
+    """``(source, statements)``: the last notebook cell that sets ``name``, and its statements
+    that touch it; ``("", [])`` when no cell does."""
     for source in reversed(list(history)):
         if source.lstrip().startswith(TEST_CELL_MARKS):
             continue
@@ -291,8 +305,13 @@ def _assignments(name: str, history) -> list:
                         isinstance(e, ast.Name) and e.id == name for e in t.elts):
                     found.append(node)
         if any(not isinstance(n, ast.Expr) for n in found):
-            return found
-    return []
+            return source, found
+    return "", []
+
+
+def _assignments(name: str, history) -> list:
+    """The statements of the last notebook cell that sets ``name`` and that touch it."""
+    return _cell_setting(name, history)[1]
 
 
 def _uses(obj, label, namespace, history, forbid, allow, seen):
@@ -408,3 +427,142 @@ def own_code(*names: str, forbid=("walklib",), allow=("walklib.checks",), trust=
             _TRUSTED.clear()
         if hit:
             raise CheckFailed(f"`{name}` uses {hit}" + (f": {why}" if why else ""))
+
+
+# ---- partial credit: a part that builds on earlier parts is checked on correct ones too ------
+
+#: Where :func:`reference` keeps the correct versions, in the notebook's own namespace.
+_REFERENCES = "__walklib_checks_references__"
+
+
+def reference(**correct) -> None:
+    """Register correct versions of students' functions and results, for :func:`fair`.
+
+    Graders call it in hidden tests (students never see it). Later parts that use these names
+    are then checked again on the correct versions when they fail, so that a mistake in an
+    earlier part is not counted again in every part built on it. The versions are kept in
+    the calling notebook's namespace.
+
+    Parameters
+    ----------
+    **correct
+        Name: the correct function or value (``step_map=reference_step_map, u_star=0.0342``).
+
+    Examples
+    --------
+    >>> reference(double=lambda x: 2 * x)
+    >>> sorted(globals()["__walklib_checks_references__"])
+    ['double']
+    """
+    sys._getframe(1).f_globals.setdefault(_REFERENCES, {}).update(correct)
+
+
+def _rerun(source: str, namespace: dict) -> None:
+    """Run a notebook cell's ``source`` again in ``namespace``, quietly (no print, no figure)."""
+    import contextlib
+    import io
+
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    code = shell.transform_cell(source) if shell is not None else source
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    figures = set(pyplot.get_fignums()) if pyplot else set()
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            exec(compile(code, "<your cell, run again>", "exec"), namespace)
+    finally:
+        for number in set(pyplot.get_fignums() if pyplot else ()) - figures:
+            pyplot.close(number)
+
+
+def _rerun_cells(cells: list, namespace: dict, history, extra: int = 5) -> None:
+    """Run ``cells`` again in order; a name one of them lacks (an earlier cell that failed)
+    is set first by running again the cell that sets it, up to ``extra`` such cells."""
+    done = []
+    for source in cells:
+        for _ in range(extra + 1):
+            try:
+                _rerun(source, namespace)
+                break
+            except NameError as missing:
+                before = _cell_setting(missing.name, history)[0]
+                if not before or before in done or before == source or len(done) >= extra:
+                    raise
+                _rerun(before, namespace)
+                done.append(before)
+
+
+def fair(test, name: str, where: str, *, uses, own=()) -> None:
+    """Run ``test()`` as :class:`task` ``(name, where)``; if it fails, again on correct earlier parts.
+
+    The second run replaces the names in ``uses`` (the earlier parts this part builds on) by
+    the correct versions registered with :func:`reference`, and runs again the notebook cells
+    that set the values in ``own`` (this part's results), so that they are computed from the
+    correct earlier parts. If ``test()`` passes then, this part's own work is right: the
+    check passes, with a note saying that the mistake is in an earlier part. Otherwise the
+    second run's failure is raised. Either way the notebook's names are restored. Without
+    registered versions (a student's own run) it is :class:`task` alone.
+
+    Parameters
+    ----------
+    test : callable
+        The checks, a function of no arguments.
+    name, where : str
+        As for :class:`task`.
+    uses : sequence of str
+        The student's earlier functions and results that this part builds on.
+    own : sequence of str
+        This part's results, set by notebook cells (their cells run again; functions need
+        not, since they look up ``uses`` when called).
+
+    Raises
+    ------
+    CheckFailed
+        As :class:`task`.
+
+    Examples
+    --------
+    >>> reference(double=lambda x: 2 * x)   # the grader's: the correct earlier part
+    >>> def double(x):                      # the student's earlier part: wrong
+    ...     return x + 1
+    >>> def quadruple(x):                   # the student's later part: right
+    ...     return double(double(x))
+    >>> fair(lambda: close(quadruple(1), 4, "quadruple(1)"), "Part 2", where="`quadruple`",
+    ...      uses=("double",))
+    Part 2: right with correct versions of double (the mistake is in an earlier part).
+    >>> double(1)                           # the student's own version is back
+    2
+    """
+    __tracebackhide__ = True  # noqa: F841
+    namespace = sys._getframe(1).f_globals
+    try:
+        with task(name, where):
+            test()
+        return
+    except CheckFailed as failure:
+        first = failure
+    registered = namespace.get(_REFERENCES, {})
+    swap = {k: registered[k] for k in uses if k in registered}
+    if not swap:
+        raise first
+    history = namespace.get("In", [])[:-1]  # the cells run before this one
+    cells = []
+    for result in own:
+        if not callable(namespace.get(result)):
+            source = _cell_setting(result, history)[0]
+            if source and source not in cells:
+                cells.append(source)
+    cells.sort(key=lambda c: max(i for i, s in enumerate(history) if s == c))
+    saved = dict(namespace)
+    try:
+        namespace.update(swap)
+        with task(name, where):
+            _rerun_cells(cells, namespace, history)
+            namespace.update(swap)  # a cell run again may have set them back
+            test()
+    finally:
+        for key in [k for k in namespace if k not in saved]:
+            del namespace[key]
+        namespace.update(saved)
+    print(f"{name}: right with correct versions of {', '.join(swap)} "
+          "(the mistake is in an earlier part).")

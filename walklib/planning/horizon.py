@@ -88,7 +88,8 @@ def receding_horizon(terrain: Terrain, walker: Walker, horizon,
             if not np.isfinite(s.next_midstance_speed):
                 raise PlanError(f"the {m}-step horizon plan falls back at step "
                                 f"i={k + j - terrain.pad}",
-                                status="fell back", hint="use a longer horizon")
+                                status="fell back", hint="use a longer horizon",
+                                footfall=k + j - terrain.pad)
             impulses[k + j], scales[k + j] = sol.impulses[j], sol.scale
             v, elapsed = s.next_midstance_speed, elapsed + s.step_time
         k += execute

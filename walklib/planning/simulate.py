@@ -101,7 +101,8 @@ def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
                 f"taken at mid-stance speed {float(start):.3f}, is "
                 f"{2 * np.sin(s.alpha[k]):.3f} L long: too short for its height change of "
                 f"{walker.step_length * np.sin(deltas[k]):+.3f} L", status="step too short",
-                hint="walk faster before the step (strategy 'min-work'), or lower the step")
+                hint="walk faster before the step (strategy 'min-work'), or lower the step",
+                footfall=k - terrain.pad)
     fell = np.flatnonzero(~np.isfinite(s.next_midstance_speed))
     if fell.size:
         k = int(fell[0])
@@ -109,7 +110,8 @@ def walk_arrays(terrain: Terrain, impulses, walker: Walker | None = None,
             f"the walker cannot reach mid-stance after footfall i={k - terrain.pad} of terrain "
             f"{terrain.name!r}: its post-transition speed {float(s.post_transition_speed[k]):.3f} "
             "does not carry it past the landing angle (it falls back)", status="fell back",
-            hint="push off harder before the step (strategy 'min-work'), or lower the step")
+            hint="push off harder before the step (strategy 'min-work'), or lower the step",
+            footfall=k - terrain.pad)
     if fixed:
         step_length = np.full(n, walker.step_length)
         lengths = terrain.horizontal_step_lengths(walker, deltas)
