@@ -134,6 +134,15 @@ def test_fair_runs_again_the_cells_of_a_parts_results_and_what_they_lack():
     assert "total" not in ns and "final" not in ns and "start" not in ns  # all restored
 
 
+def test_fair_does_not_run_again_a_cell_the_grader_stopped_for_time():
+    ns = _notebook(REGISTER, "runs = []", "runs.append(1)\nfinal = 10 * double(1)")
+    ns[checks.TIMED_OUT] = [ns["In"][-1].strip()]  # as assignments/grading/kernel_guard does
+    with pytest.raises(checks.CheckFailed, match=r"^P: final is 30, expected 20"):
+        _run(ns, 'final = 30\nchecks.fair(lambda: checks.close(final, 20.0, "final"), "P", '
+                 'where="w", uses=("double",), own=("final",))')
+    assert ns["runs"] == [1]  # not run again
+
+
 def test_fair_does_not_rerun_what_passes_the_first_time():
     ns = _notebook(REGISTER, "calls = []\ndef part():\n    calls.append(1)\n    return 2")
     _run(ns, 'checks.fair(lambda: checks.close(part(), 2, "part()"), "P", where="w", '

@@ -17,7 +17,8 @@ A1 (``a1_step_map``), 18 test points:
 - ``delegate``: eq 1 written as a call of walklib's step map.
 
 A2: ``full``, ``blank``, ``delegate`` (the horizons from ``walklib.horizon_sweep``).
-A3: ``full``, ``corrcoef`` (``pearson`` through ``np.corrcoef``, which the notebook bans).
+A3: ``full``, ``corrcoef`` (``pearson`` through ``np.corrcoef``, which the notebook bans),
+``part4`` (Part 4 left blank: Part 5 builds on its ``rho``).
 """
 from __future__ import annotations
 
@@ -62,6 +63,7 @@ excess_percent = pd.Series(100 * (sweep.total_work.to_numpy() / full.total_work 
                            index=list(HORIZONS))
 corr_full = pd.Series(sweep.corr_full.to_numpy(), index=list(HORIZONS))
 '''
+BLANK = "# YOUR CODE HERE\nraise NotImplementedError()"
 CORRCOEF = '''def pearson(x, y):
     return float(np.corrcoef(x, y)[0, 1])
 '''
@@ -102,6 +104,7 @@ def _class(release, solved):
                                                   + DELEGATE_HORIZONS)),
         ("full", A3): (f"{A3}.ipynb", solved[A3]),
         ("corrcoef", A3): (f"{A3}.ipynb", changed(A3, "pearson", CORRCOEF)),
+        ("part4", A3): (f"{A3}.ipynb", changed(A3, "correlation", BLANK)),
     }
 
 
@@ -219,6 +222,15 @@ def test_delegating_to_walklib_loses_that_parts_points(graded):
     assert "`post_transition_speed` uses walklib.model.stepmap.post_transition_speed" in feedback
     feedback = (graded["root"] / "feedback" / "corrcoef" / A3 / f"{A3}.html").read_text()
     assert "`pearson` uses numpy.corrcoef" in feedback
+
+
+def test_a_blank_part_costs_its_own_points_not_those_of_the_parts_built_on_it(graded):
+    assert _tests_score(graded, "part4", A3) == 9  # Part 4's 3 of the 12 test points
+    feedback = (graded["root"] / "feedback" / "part4" / A3 / f"{A3}.html").read_text()
+    assert "Part 4 (correlation): name 'rho' is not defined." in feedback
+    for part in ("Part 5 (shuffle test)", "Part 5 (shuffle test), hidden test"):
+        assert (f"{part}: right with correct versions of human_fluct, model_fluct, pearson, rho "
+                "(the mistake is in an earlier part).") in feedback
 
 
 def _hidden_lines():

@@ -259,7 +259,7 @@ def test_the_formgrader_shows_a_submission_with_local_mathjax(hub, course):
     text = html.unescape(re.sub(r"<[^>]+>", "", page))
     # The grader sees this submission, tests included (hidden ones too).
     assert f'var submission_id = "{sid}"' in text
-    assert 'with checks.task("Part 6 (stability)", where=' in text
+    assert 'checks.fair(_stability_checks, "Part 6 (stability)", where=' in text
     assert "BEGIN HIDDEN TESTS" in text
     url = f"/user/{INSTRUCTOR}/files/course/feedback/mathjax/tex-svg.js"
     assert f'src="{url}"' in page and "cdnjs" not in page

@@ -434,6 +434,10 @@ def own_code(*names: str, forbid=("walklib",), allow=("walklib.checks",), trust=
 #: Where :func:`reference` keeps the correct versions, in the notebook's own namespace.
 _REFERENCES = "__walklib_checks_references__"
 
+#: Cells a grader stopped for time (``assignments/grading/kernel_guard.py`` lists them here):
+#: :func:`fair` does not run them again.
+TIMED_OUT = "__walklib_timed_out__"
+
 
 def reference(**correct) -> None:
     """Register correct versions of students' functions and results, for :func:`fair`.
@@ -464,12 +468,14 @@ def _rerun(source: str, namespace: dict) -> None:
 
     ipython = sys.modules.get("IPython")
     shell = ipython.get_ipython() if ipython is not None else None
-    code = shell.transform_cell(source) if shell is not None else source
+    tree = ast.parse(shell.transform_cell(source) if shell is not None else source)
+    if shell is not None:  # as IPython runs a cell: with its AST transformers (a grading guard)
+        tree = ast.fix_missing_locations(shell.transform_ast(tree))
     pyplot = sys.modules.get("matplotlib.pyplot")
     figures = set(pyplot.get_fignums()) if pyplot else set()
     try:
         with contextlib.redirect_stdout(io.StringIO()):
-            exec(compile(code, "<your cell, run again>", "exec"), namespace)
+            exec(compile(tree, "<your cell, run again>", "exec"), namespace)
     finally:
         for number in set(pyplot.get_fignums() if pyplot else ()) - figures:
             pyplot.close(number)
@@ -486,7 +492,8 @@ def _rerun_cells(cells: list, namespace: dict, history, extra: int = 5) -> None:
                 break
             except NameError as missing:
                 before = _cell_setting(missing.name, history)[0]
-                if not before or before in done or before == source or len(done) >= extra:
+                if (not before or before in done or before == source or len(done) >= extra
+                        or before.strip() in namespace.get(TIMED_OUT, ())):
                     raise
                 _rerun(before, namespace)
                 done.append(before)
@@ -501,7 +508,9 @@ def fair(test, name: str, where: str, *, uses, own=()) -> None:
     correct earlier parts. If ``test()`` passes then, this part's own work is right: the
     check passes, with a note saying that the mistake is in an earlier part. Otherwise the
     second run's failure is raised. Either way the notebook's names are restored. Without
-    registered versions (a student's own run) it is :class:`task` alone.
+    registered versions (a student's own run) it is :class:`task` alone. A cell that a
+    grader stopped for time (listed in the notebook's ``__walklib_timed_out__``) is not run
+    again: the first failure stands.
 
     Parameters
     ----------
@@ -550,6 +559,8 @@ def fair(test, name: str, where: str, *, uses, own=()) -> None:
     for result in own:
         if not callable(namespace.get(result)):
             source = _cell_setting(result, history)[0]
+            if source.strip() in namespace.get(TIMED_OUT, ()):
+                raise first  # the grader stopped that cell for time: it is not run again
             if source and source not in cells:
                 cells.append(source)
     cells.sort(key=lambda c: max(i for i, s in enumerate(history) if s == c))

@@ -14,6 +14,8 @@ set in ``nbgrader_config.py``), which imports this module and calls :func:`insta
    through, and a bare ``except:`` re-raises it at its first line: a ``while True`` loop with
    a bare ``except`` stops, and only that cell's work is lost. nbgrader then runs the next
    cell as usual.
+4. A cell that was stopped is listed in the notebook's ``__walklib_timed_out__``, so that
+   :func:`walklib.checks.fair` does not run it again (which would cost the limit once more).
 
 nbgrader's own cell timeout (``Execute.timeout``) is set a few seconds longer, as a backstop.
 """
@@ -25,6 +27,7 @@ import time
 
 LIMIT = float(os.environ.get("WALKLIB_GRADING_CELL_TIMEOUT", "60"))
 NAME = "__grading_check__"
+TIMED_OUT = "__walklib_timed_out__"  # read by walklib.checks.fair
 
 
 class CellTimeout(BaseException):
@@ -49,6 +52,16 @@ def _arm(*args):
 def _disarm(*args):
     _state["deadline"] = None
     _state["expired"] = False
+
+
+def _record_timeouts(shell):
+    """A post_run_cell hook: list the source of a cell that ran out of time, as ``In`` has it."""
+    def record(result=None):
+        if _state["expired"] and result is not None and result.info is not None:
+            raw = result.info.raw_cell or ""
+            shell.user_ns.setdefault(TIMED_OUT, []).extend(
+                {raw.strip(), shell.transform_cell(raw).strip()})
+    return record
 
 
 def _watch():
@@ -80,6 +93,7 @@ def install(shell):
     shell.user_ns[NAME] = check
     shell.ast_transformers.append(_Guard())
     shell.events.register("pre_run_cell", _arm)
+    shell.events.register("post_run_cell", _record_timeouts(shell))
     shell.events.register("post_run_cell", _disarm)
     threading.Thread(target=_watch, name="grading-guard", daemon=True).start()
 
