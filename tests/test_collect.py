@@ -103,8 +103,9 @@ def test_canvas_names_land_in_each_students_folder_and_the_stray_file_is_named(c
                                  "student"), run.stderr
     assert len(run.stderr.strip().splitlines()) == 1
     submitted = collected["root"] / "submitted"
-    for student in ("smithjane", "jonesbob"):
-        assert [p.name for p in (submitted / student / A1).iterdir()] == [f"{A1}.ipynb"]
+    assert sorted(p.name for p in (submitted / "jonesbob" / A1).iterdir()) == [
+        f"{A1}.ipynb", "lms_late.txt"]  # Canvas's _late flag, kept for the report
+    assert [p.name for p in (submitted / "smithjane" / A1).iterdir()] == [f"{A1}.ipynb"]
     assert collected["runs"]["blackboard"].returncode == 0
     assert (submitted / "carol" / A1 / "timestamp.txt").read_text() == "2027-02-02 18:30:00"
 
@@ -113,8 +114,11 @@ def test_collected_submissions_are_graded(collected):
     rows = collected["rows"]
     assert (rows[("smithjane", A1)]["status"], rows[("smithjane", A1)]["score"]) == (
         "graded", "18")  # A1's 18 test points (assignments/README.md)
-    assert (rows[("jonesbob", A1)]["status"], rows[("jonesbob", A1)]["score"]) == (
-        "graded", "0")
+    # Canvas flagged jonesbob's file late (``_late``) but gives no time: late, by the LMS's word.
+    bob = rows[("jonesbob", A1)]
+    assert (bob["status"], bob["score"], bob["late_by"]) == ("late", "0", "flagged by the LMS")
+    assert f"| jonesbob | {A1} | late | 0 / 22 |  | flagged by the LMS |" in (
+        collected["report"])
 
 
 def test_a_late_submission_is_late_in_the_report_and_the_roster_lists_who_is_missing(

@@ -18,6 +18,21 @@ import zipfile
 from pathlib import Path
 
 from .driver import LOGS, Course, default_course
+from .lms import LATE_MARK, parse
+
+
+def _mark_late(submitted: Path, name: str, zip_path: Path, collected: list) -> None:
+    """Leave LATE_MARK beside each collected submission that the LMS flagged late (and remove
+    an old one from a submission collected again on time)."""
+    with zipfile.ZipFile(zip_path) as z:
+        late = {found["student_id"] for member in z.namelist()
+                if (found := parse(Path(member).name)) and found.get("late")}
+    for student in collected:
+        mark = submitted / student / name / LATE_MARK
+        if student in late:
+            mark.write_text("flagged late by the LMS, which gave no submission time\n")
+        else:
+            mark.unlink(missing_ok=True)
 
 
 def main(argv=None) -> int:
@@ -55,6 +70,7 @@ def main(argv=None) -> int:
         print(f"make collect: nbgrader zip_collect failed: see {log}", file=sys.stderr)
         return 2
     collected = sorted(set(re.findall(rf"Copying to: .*/submitted/([^/]+)/{name}/", text)))
+    _mark_late(course.root / "submitted", name, args.zip, collected)
     skipped = re.findall(r"No student in the file name: .*/extracted/(.*)$", text, re.M)
     print(f"make collect: {len(collected)} submission(s) of {name} in "
           f"assignments/submitted/: {', '.join(collected) or 'none'}")

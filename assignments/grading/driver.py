@@ -35,6 +35,7 @@ from pathlib import Path
 import nbformat
 
 from . import mathjax, report
+from .lms import LATE_MARK
 from .submissions import compare_with_release, find_notebook, read_notebook
 
 STAGED = ".staged"
@@ -56,6 +57,7 @@ class Result:
     max_score: float | None = None
     needs_manual: bool = False
     seconds_late: float = 0.0
+    late_note: str = ""             # late without a time (the LMS only flagged it)
     seconds: float | None = None    # grading time
     digest: str = ""
 
@@ -208,7 +210,10 @@ def read_scores(course: Course, results: list) -> None:
             r.score, r.max_score = float(sub.score), float(sub.max_score)
             r.needs_manual = bool(sub.needs_manual_grade)
             r.seconds_late = float(sub.total_seconds_late or 0)
-            if r.seconds_late > 0 and r.status == "graded":
+            flagged = (course.root / "submitted" / r.student / r.assignment / LATE_MARK).is_file()
+            if flagged and not r.seconds_late:
+                r.late_note = "flagged by the LMS"
+            if (r.seconds_late > 0 or flagged) and r.status == "graded":
                 r.status = "late"
 
 

@@ -4,7 +4,9 @@
 that Canvas and Blackboard give the files in their downloads:
 
 - Canvas: ``<student>[_late]_<user id>_<submission id>_<file>``, e.g.
-  ``smithjane_late_1002_5002_a1_step_map-1.ipynb`` (``-1``: a resubmission); no time.
+  ``smithjane_late_1002_5002_a1_step_map-1.ipynb`` (``-1``: a resubmission); no time, but
+  ``_late`` when Canvas judged it late: ``make collect`` leaves :data:`LATE_MARK` beside the
+  submission, and the grading report lists it as late ("flagged by the LMS").
 - Blackboard: ``<assignment>_<student>_attempt_<YYYY-MM-DD-HH-MM-SS>_<file>``, e.g.
   ``A1_carol_attempt_2027-02-02-18-30-00_a1_step_map.ipynb``; the time of the attempt (taken
   as UTC) becomes the submission's timestamp, so a late one is reported late.
@@ -25,16 +27,20 @@ from .submissions import normalized
 
 BLACKBOARD = (r"(?P<assignment>.+)_(?P<student_id>[^_]+)_attempt_"
               r"(?P<timestamp>\d{4}-\d\d-\d\d-\d\d-\d\d-\d\d)_(?P<file_id>.+)")
-CANVAS = (r"(?P<student_id>[a-z0-9]+)(_late)?_(?P<user_id>\d+)_(?P<submission_id>\d+)_"
+CANVAS = (r"(?P<student_id>[a-z0-9]+)(?P<late>_late)?_(?P<user_id>\d+)_(?P<submission_id>\d+)_"
           r"(?P<file_id>.+)")
+#: The file ``make collect`` writes beside a submission the LMS flagged late (it gave no time).
+LATE_MARK = "lms_late.txt"
 
 
 def parse(name: str, patterns=(BLACKBOARD, CANVAS)) -> dict | None:
-    """``student_id``, ``file_id`` (and ``timestamp``) from one file name, or None.
+    """``student_id``, ``file_id`` (and ``timestamp``, or ``late``) from one file name, or None.
 
     Examples
     --------
     >>> parse("smithjane_late_1002_5002_a1_step_map-1.ipynb")
+    {'student_id': 'smithjane', 'file_id': 'a1_step_map.ipynb', 'late': True}
+    >>> parse("smithjane_1002_5002_a1_step_map.ipynb")
     {'student_id': 'smithjane', 'file_id': 'a1_step_map.ipynb'}
     >>> parse("A1_carol_attempt_2027-02-02-18-30-00_a1_step_map.ipynb")["timestamp"]
     '2027-02-02 18:30:00 UTC'
@@ -51,6 +57,8 @@ def parse(name: str, patterns=(BLACKBOARD, CANVAS)) -> dict | None:
             if found.get("timestamp"):
                 d = found["timestamp"].split("-")
                 out["timestamp"] = f"{'-'.join(d[:3])} {':'.join(d[3:])} UTC"
+            if found.get("late"):
+                out["late"] = True
             return out
     return None
 

@@ -53,7 +53,7 @@ def rows(course, results) -> list:
         out.append({"student_id": r.student, "assignment": r.assignment, "status": r.status,
                     "score": _score(r.score), "max_score": _score(r.max_score),
                     "written_answers": "to grade" if r.needs_manual else "",
-                    "late_by": _late(r.seconds_late), "reason": r.reason,
+                    "late_by": _late(r.seconds_late) or r.late_note, "reason": r.reason,
                     "what_to_do": r.todo, "notes": "; ".join(r.notes)})
     for student in roster:
         for name in course.assignments:
