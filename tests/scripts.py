@@ -16,3 +16,18 @@ def load_script(relative_path: str):
     module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def course_copy(root: Path) -> dict:
+    """Lay out a copy of the course in ``root`` (the committed ``nbgrader_config.py`` and
+    ``source/``, and a link to ``grading/``), as an instructor's clone has it. Returns the
+    environment to run nbgrader and the course's scripts in (this interpreter's ``bin`` first
+    on ``PATH``, where nbgrader looks for ``alembic``)."""
+    import os
+    import shutil
+    course = ROOT / "assignments"
+    shutil.copy(course / "nbgrader_config.py", root)
+    shutil.copytree(course / "source", root / "source")
+    (root / "grading").symlink_to(course / "grading")
+    return dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep
+                + os.environ["PATH"])

@@ -16,8 +16,6 @@ roster of four students (``nbgrader db student import``), sets A1's due date
 from __future__ import annotations
 
 import csv
-import os
-import shutil
 import subprocess
 import sys
 import zipfile
@@ -26,7 +24,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from scripts import load_script
+from scripts import course_copy, load_script
 
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
@@ -52,11 +50,7 @@ def _zip(path, files):
 @pytest.fixture(scope="module")
 def collected(tmp_path_factory):
     root = tmp_path_factory.mktemp("lms")
-    shutil.copy(COURSE / "nbgrader_config.py", root)
-    shutil.copytree(COURSE / "source", root / "source")
-    (root / "grading").symlink_to(COURSE / "grading")
-    env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep
-               + os.environ["PATH"])
+    env = course_copy(root)
 
     def nbgrader(*args):
         subprocess.run([sys.executable, "-m", "nbgrader", *args], cwd=root, env=env,

@@ -23,9 +23,7 @@ A3: ``full``, ``corrcoef`` (``pearson`` through ``np.corrcoef``, which the noteb
 from __future__ import annotations
 
 import csv
-import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -33,7 +31,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from scripts import load_script
+from scripts import course_copy, load_script
 
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
@@ -111,11 +109,7 @@ def _class(release, solved):
 @pytest.fixture(scope="module")
 def graded(tmp_path_factory):
     root = tmp_path_factory.mktemp("class")
-    shutil.copy(COURSE / "nbgrader_config.py", root)
-    shutil.copytree(COURSE / "source", root / "source")
-    (root / "grading").symlink_to(COURSE / "grading")
-    env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep
-               + os.environ["PATH"])
+    env = course_copy(root)
     for name in (A1, A2, A3):
         subprocess.run([sys.executable, "-m", "nbgrader", "generate_assignment", name],
                        cwd=root, env=env, check=True, capture_output=True)
@@ -137,7 +131,7 @@ def graded(tmp_path_factory):
                          env=env, capture_output=True, text=True, timeout=900)
     with open(root / "grades.csv", newline="") as f:
         rows = {(r["student_id"], r["assignment"]): r for r in csv.DictReader(f)}
-    return {"root": root, "run": run, "rows": rows, "submissions": submissions,
+    return {"root": root, "env": env, "run": run, "rows": rows, "submissions": submissions,
             "report": (root / "grading-report.md").read_text()}
 
 
@@ -276,10 +270,8 @@ def test_failure_messages_come_first_without_library_tracebacks(graded):
 
 def test_a_second_run_grades_nothing_again(graded):
     root = graded["root"]
-    env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep
-               + os.environ["PATH"])
     run = subprocess.run([sys.executable, str(COURSE / "grade.py"), "--course", str(root)],
-                         env=env, capture_output=True, text=True, timeout=300)
+                         env=graded["env"], capture_output=True, text=True, timeout=300)
     assert "graded now" in run.stdout and "0 graded now" in run.stdout, run.stdout
     with open(root / "grades.csv", newline="") as f:
         again = {(r["student_id"], r["assignment"]): r for r in csv.DictReader(f)}

@@ -10,14 +10,13 @@ status is 1; a missing or broken zip or an unknown assignment is one line on std
 """
 from __future__ import annotations
 
-import argparse
 import re
 import shutil
 import sys
 import zipfile
 from pathlib import Path
 
-from .driver import LOGS, Course, default_course
+from .driver import LOGS, assignment_command
 from .lms import LATE_MARK, parse
 
 
@@ -36,17 +35,11 @@ def _mark_late(submitted: Path, name: str, zip_path: Path, collected: list) -> N
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="make collect", description=__doc__.split("\n")[0])
-    parser.add_argument("assignment")
-    parser.add_argument("zip", type=Path)
-    parser.add_argument("--course", type=Path, default=default_course())
-    args = parser.parse_args(argv)
-    course = Course(args.course, 60, 600)
-    name = args.assignment
-    if name not in course.assignments:
-        print(f"make collect: no assignment called {name!r}; use one of "
-              f"{', '.join(course.assignments)}", file=sys.stderr)
+    args, course = assignment_command("make collect", __doc__.split("\n")[0], argv,
+                                      ("zip", Path))
+    if course is None:
         return 2
+    name = args.assignment
     if not zipfile.is_zipfile(args.zip):
         print(f"make collect: {args.zip} is not a zip file (give ZIP=<the LMS's download of "
               "all submissions>)", file=sys.stderr)

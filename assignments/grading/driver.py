@@ -289,3 +289,23 @@ def main(argv=None) -> int:
               f"assignments/{report.REPORT}", file=sys.stderr)
         return 1
     return 0
+
+
+def assignment_command(prog: str, description: str, argv, *extra):
+    """Read ``<assignment> [extra ...] [--course DIR]`` for a command on one assignment.
+
+    ``extra`` are ``(name, type)`` of further positional arguments. Returns ``(args, course)``,
+    or ``(None, None)`` after saying in one line that there is no such assignment.
+    """
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("assignment")
+    for name, kind in extra:
+        parser.add_argument(name, type=kind)
+    parser.add_argument("--course", type=Path, default=default_course())
+    args = parser.parse_args(argv)
+    course = Course(args.course, 60, 600)
+    if args.assignment not in course.assignments:
+        print(f"{prog}: no assignment called {args.assignment!r}; use one of "
+              f"{', '.join(course.assignments)}", file=sys.stderr)
+        return None, None
+    return args, course

@@ -10,26 +10,19 @@ submission; ``make grade`` grades only the notebook.)
 """
 from __future__ import annotations
 
-import argparse
 import shutil
 import sys
 from pathlib import Path
 
 from . import mathjax
-from .driver import LOGS, Course, default_course
+from .driver import LOGS, assignment_command
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="release.py", description=__doc__.split("\n")[0])
-    parser.add_argument("assignment")
-    parser.add_argument("--course", type=Path, default=default_course())
-    args = parser.parse_args(argv)
-    course = Course(args.course, 60, 600)
-    name = args.assignment
-    if name not in course.assignments:
-        print(f"release.py: no assignment called {name!r}; use one of "
-              f"{', '.join(course.assignments)}", file=sys.stderr)
+    args, course = assignment_command("release.py", __doc__.split("\n")[0], argv)
+    if course is None:
         return 2
+    name = args.assignment
     (course.root / LOGS).mkdir(exist_ok=True)
     log = course.root / LOGS / f"release_{name}.log"
     if not (course.root / "release" / name / f"{name}.ipynb").is_file():
