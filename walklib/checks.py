@@ -500,7 +500,7 @@ def _rerun_cells(cells: list, namespace: dict, history, extra: int = 5) -> None:
 
 
 def fair(test, name: str, where: str, *, uses, own=()) -> None:
-    """Run ``test()`` as :class:`task` ``(name, where)``; if it fails, again on correct earlier parts.
+    """Run ``test()`` as :class:`task` ``(name, where)``; if it fails, rerun on correct parts.
 
     The second run replaces the names in ``uses`` (the earlier parts this part builds on) by
     the correct versions registered with :func:`reference`, and runs again the notebook cells
