@@ -17,14 +17,13 @@ A1 (``a1_step_map``), 18 test points:
 - ``delegate``: eq 1 written as a call of walklib's step map.
 
 A2: ``full``, ``blank``, ``delegate`` (the horizons from ``walklib.horizon_sweep``).
-A3: ``full``, ``corrcoef`` (``pearson`` through ``np.corrcoef``, which the notebook bans).
+A3: ``full``, ``corrcoef`` (``pearson`` through ``np.corrcoef``, which the notebook bans),
+``part4`` (Part 4 left blank: Part 5 builds on its ``rho``).
 """
 from __future__ import annotations
 
 import csv
-import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -32,7 +31,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from scripts import load_script
+from scripts import course_copy, load_script
 
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
@@ -62,6 +61,7 @@ excess_percent = pd.Series(100 * (sweep.total_work.to_numpy() / full.total_work 
                            index=list(HORIZONS))
 corr_full = pd.Series(sweep.corr_full.to_numpy(), index=list(HORIZONS))
 '''
+BLANK = "# YOUR CODE HERE\nraise NotImplementedError()"
 CORRCOEF = '''def pearson(x, y):
     return float(np.corrcoef(x, y)[0, 1])
 '''
@@ -102,17 +102,14 @@ def _class(release, solved):
                                                   + DELEGATE_HORIZONS)),
         ("full", A3): (f"{A3}.ipynb", solved[A3]),
         ("corrcoef", A3): (f"{A3}.ipynb", changed(A3, "pearson", CORRCOEF)),
+        ("part4", A3): (f"{A3}.ipynb", changed(A3, "correlation", BLANK)),
     }
 
 
 @pytest.fixture(scope="module")
 def graded(tmp_path_factory):
     root = tmp_path_factory.mktemp("class")
-    shutil.copy(COURSE / "nbgrader_config.py", root)
-    shutil.copytree(COURSE / "source", root / "source")
-    (root / "grading").symlink_to(COURSE / "grading")
-    env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep
-               + os.environ["PATH"])
+    env = course_copy(root)
     for name in (A1, A2, A3):
         subprocess.run([sys.executable, "-m", "nbgrader", "generate_assignment", name],
                        cwd=root, env=env, check=True, capture_output=True)
@@ -134,7 +131,7 @@ def graded(tmp_path_factory):
                          env=env, capture_output=True, text=True, timeout=900)
     with open(root / "grades.csv", newline="") as f:
         rows = {(r["student_id"], r["assignment"]): r for r in csv.DictReader(f)}
-    return {"root": root, "run": run, "rows": rows, "submissions": submissions,
+    return {"root": root, "env": env, "run": run, "rows": rows, "submissions": submissions,
             "report": (root / "grading-report.md").read_text()}
 
 
@@ -221,6 +218,15 @@ def test_delegating_to_walklib_loses_that_parts_points(graded):
     assert "`pearson` uses numpy.corrcoef" in feedback
 
 
+def test_a_blank_part_costs_its_own_points_not_those_of_the_parts_built_on_it(graded):
+    assert _tests_score(graded, "part4", A3) == 9  # Part 4's 3 of the 12 test points
+    feedback = (graded["root"] / "feedback" / "part4" / A3 / f"{A3}.html").read_text()
+    assert "Part 4 (correlation): name 'rho' is not defined." in feedback
+    for part in ("Part 5 (shuffle test)", "Part 5 (shuffle test), hidden test"):
+        assert (f"{part}: right with correct versions of human_fluct, model_fluct, pearson, rho "
+                "(the mistake is in an earlier part).") in feedback
+
+
 def _hidden_lines():
     """Every line of a hidden test region in the source notebooks, not shown elsewhere."""
     lines, public = set(), set()
@@ -264,10 +270,8 @@ def test_failure_messages_come_first_without_library_tracebacks(graded):
 
 def test_a_second_run_grades_nothing_again(graded):
     root = graded["root"]
-    env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep
-               + os.environ["PATH"])
     run = subprocess.run([sys.executable, str(COURSE / "grade.py"), "--course", str(root)],
-                         env=env, capture_output=True, text=True, timeout=300)
+                         env=graded["env"], capture_output=True, text=True, timeout=300)
     assert "graded now" in run.stdout and "0 graded now" in run.stdout, run.stdout
     with open(root / "grades.csv", newline="") as f:
         again = {(r["student_id"], r["assignment"]): r for r in csv.DictReader(f)}

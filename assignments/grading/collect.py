@@ -10,28 +10,36 @@ status is 1; a missing or broken zip or an unknown assignment is one line on std
 """
 from __future__ import annotations
 
-import argparse
 import re
 import shutil
 import sys
 import zipfile
 from pathlib import Path
 
-from .driver import LOGS, Course, default_course
+from .driver import LOGS, assignment_command
+from .lms import LATE_MARK, parse
+
+
+def _mark_late(submitted: Path, name: str, zip_path: Path, collected: list) -> None:
+    """Leave LATE_MARK beside each collected submission that the LMS flagged late (and remove
+    an old one from a submission collected again on time)."""
+    with zipfile.ZipFile(zip_path) as z:
+        late = {found["student_id"] for member in z.namelist()
+                if (found := parse(Path(member).name)) and found.get("late")}
+    for student in collected:
+        mark = submitted / student / name / LATE_MARK
+        if student in late:
+            mark.write_text("flagged late by the LMS, which gave no submission time\n")
+        else:
+            mark.unlink(missing_ok=True)
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="make collect", description=__doc__.split("\n")[0])
-    parser.add_argument("assignment")
-    parser.add_argument("zip", type=Path)
-    parser.add_argument("--course", type=Path, default=default_course())
-    args = parser.parse_args(argv)
-    course = Course(args.course, 60, 600)
-    name = args.assignment
-    if name not in course.assignments:
-        print(f"make collect: no assignment called {name!r}; use one of "
-              f"{', '.join(course.assignments)}", file=sys.stderr)
+    args, course = assignment_command("make collect", __doc__.split("\n")[0], argv,
+                                      ("zip", Path))
+    if course is None:
         return 2
+    name = args.assignment
     if not zipfile.is_zipfile(args.zip):
         print(f"make collect: {args.zip} is not a zip file (give ZIP=<the LMS's download of "
               "all submissions>)", file=sys.stderr)
@@ -55,6 +63,7 @@ def main(argv=None) -> int:
         print(f"make collect: nbgrader zip_collect failed: see {log}", file=sys.stderr)
         return 2
     collected = sorted(set(re.findall(rf"Copying to: .*/submitted/([^/]+)/{name}/", text)))
+    _mark_late(course.root / "submitted", name, args.zip, collected)
     skipped = re.findall(r"No student in the file name: .*/extracted/(.*)$", text, re.M)
     print(f"make collect: {len(collected)} submission(s) of {name} in "
           f"assignments/submitted/: {', '.join(collected) or 'none'}")

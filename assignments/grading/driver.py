@@ -35,6 +35,7 @@ from pathlib import Path
 import nbformat
 
 from . import mathjax, report
+from .lms import LATE_MARK
 from .submissions import compare_with_release, find_notebook, read_notebook
 
 STAGED = ".staged"
@@ -56,6 +57,7 @@ class Result:
     max_score: float | None = None
     needs_manual: bool = False
     seconds_late: float = 0.0
+    late_note: str = ""             # late without a time (the LMS only flagged it)
     seconds: float | None = None    # grading time
     digest: str = ""
 
@@ -208,7 +210,10 @@ def read_scores(course: Course, results: list) -> None:
             r.score, r.max_score = float(sub.score), float(sub.max_score)
             r.needs_manual = bool(sub.needs_manual_grade)
             r.seconds_late = float(sub.total_seconds_late or 0)
-            if r.seconds_late > 0 and r.status == "graded":
+            flagged = (course.root / "submitted" / r.student / r.assignment / LATE_MARK).is_file()
+            if flagged and not r.seconds_late:
+                r.late_note = "flagged by the LMS"
+            if (r.seconds_late > 0 or flagged) and r.status == "graded":
                 r.status = "late"
 
 
@@ -284,3 +289,23 @@ def main(argv=None) -> int:
               f"assignments/{report.REPORT}", file=sys.stderr)
         return 1
     return 0
+
+
+def assignment_command(prog: str, description: str, argv, *extra):
+    """Read ``<assignment> [extra ...] [--course DIR]`` for a command on one assignment.
+
+    ``extra`` are ``(name, type)`` of further positional arguments. Returns ``(args, course)``,
+    or ``(None, None)`` after saying in one line that there is no such assignment.
+    """
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("assignment")
+    for name, kind in extra:
+        parser.add_argument(name, type=kind)
+    parser.add_argument("--course", type=Path, default=default_course())
+    args = parser.parse_args(argv)
+    course = Course(args.course, 60, 600)
+    if args.assignment not in course.assignments:
+        print(f"{prog}: no assignment called {args.assignment!r}; use one of "
+              f"{', '.join(course.assignments)}", file=sys.stderr)
+        return None, None
+    return args, course
