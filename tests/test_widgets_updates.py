@@ -80,6 +80,27 @@ def test_lazily_planned_horizons_equal_the_whole_sweep(monkeypatch, horizon_plan
     np.testing.assert_allclose(chosen.get_ydata(), plans[7].steps.pushoff_work, atol=1e-12)
 
 
+def test_plan_every_horizon_shows_a_horizon_that_cannot_be_planned_and_keeps_working(
+        monkeypatch):
+    from walklib import PlanError
+    explorer = HorizonExplorer(LONG)
+    original = sweep.horizon_plan
+
+    def refusing(full, m):
+        if m == 3:
+            raise PlanError("the 3-step horizon plan falls back at step i=5",
+                            status="fell back", hint="use a longer horizon")
+        return original(full, m)
+
+    monkeypatch.setattr(sweep, "horizon_plan", refusing)
+    explorer.plan_every_horizon()
+    assert "m = 3: the 3-step horizon plan falls back" in explorer.message.value
+    assert 3 not in explorer.plans and len(explorer.plans) - 1 == 28
+    assert list(explorer.figure.axes[2].lines[0].get_xdata()) == [2, *range(4, 31)]
+    explorer.controls["horizon"].value = 20              # planned already: no message
+    assert explorer.plan.horizon == 20 and explorer.message.value == explorer.status.value == ""
+
+
 def test_a_paper_terrain_still_plans_every_horizon_when_made(horizon_plans):
     explorer = HorizonExplorer("P")
     last = explorer.controls["horizon"].max

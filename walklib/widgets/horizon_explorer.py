@@ -198,12 +198,19 @@ class HorizonExplorer(Explorer):
         cost = sweep.sweep_cost(len(self._full.terrain), missing)
         self.status.value = (f"&#x23F3; planning {len(missing)} horizons "
                              f"({html.escape(cost.describe())})&hellip;")
+        refused = []
         try:
             for m in missing:
-                self._add_horizon(m)
+                try:
+                    self._add_horizon(m)
+                except SETTING_ERRORS as error:     # e.g. a short horizon that falls back
+                    refused.append(f"m = {m}: {error}")
             self._replot()
         finally:
             self.status.value = ""
+        if refused:
+            self.show_error(ValueError("these horizons cannot be planned, the panels leave "
+                                       "them out: " + "; ".join(refused)))
 
     def terrain(self) -> Terrain:
         """The terrain of the ``terrain`` control."""
