@@ -27,7 +27,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from .colors import TERRAIN_COLORS
-from .model import plot_horizon_sweep, plot_plan, plot_terrain
+from matplotlib.colors import Normalize
+
+from .model import HORIZON_CMAP, _per_step, plot_horizon_sweep, plot_plan, plot_terrain
 
 #: The per-step columns of the terrain explorer's panels, below the terrain, top to bottom.
 PLAN_COLUMNS = ("stride_speed", "pushoff_work", "time_gain")
@@ -217,6 +219,34 @@ def plot_horizon_explorer(table, plans, chosen, axes=None):
                 markeredgewidth=2, **style)
     update_horizon_explorer(axes, table, plans, chosen)
     return axes
+
+
+def add_horizon(axes, table, plans, m) -> None:
+    """Add horizon ``m``, planned after :func:`plot_horizon_explorer` drew the others, to its
+    axes: its speeds and push-off works in panels A and B (coloured by its place between the
+    table's shortest and longest horizons, as the colour bar), and panels C and D drawn again
+    from ``table``; the limits follow.
+
+    Examples
+    --------
+    >>> from walklib.planning.sweep import horizon_sweep
+    >>> table, plans = horizon_sweep("U", horizons=[2, 8], return_plans=True, progress=False)
+    >>> axes = plot_horizon_explorer(table, plans, 8)
+    >>> table, plans = horizon_sweep("U", horizons=[2, 4, 8], return_plans=True, progress=False)
+    >>> add_horizon(axes, table, plans, 4)
+    >>> list(axes[2].lines[0].get_xdata())
+    [2, 4, 8]
+    >>> [ln.get_label() for ln in axes[0].lines if ln.get_label().startswith("$m$")]
+    ['$m$ = 2', '$m$ = 8', '$m$ = 4']
+    """
+    norm = Normalize(table.horizon.min(), table.horizon.max())
+    for ax, column in zip(axes[:2], (SWEEP_SPEED, "pushoff_work")):
+        _per_step(ax, plans[m], column, color=HORIZON_CMAP(norm(m)), label=f"$m$ = {m}")
+    for ax, column in zip(axes[2:], ("work_per_step", "corr_full")):
+        ax.lines[0].set_data(table.horizon, table[column])
+    for ax in axes:
+        ax.relim()
+        ax.autoscale_view()
 
 
 def update_horizon_explorer(axes, table, plans, chosen) -> None:

@@ -9,7 +9,8 @@ from ..model.terrain import TERRAIN_NAMES, Terrain
 from ..planning import sweep
 from ..planning.horizon import check_horizon
 from ..planning.plan import plan
-from ..plotting.explorers import line, plot_horizon_explorer, update_horizon_explorer
+from ..plotting.explorers import (add_horizon, line, plot_horizon_explorer,
+                                  update_horizon_explorer)
 from ._base import SETTING_ERRORS, Explorer, from_browser, new_figure
 
 #: Default longest horizon of the sweep: the whole walk, up to this many steps (a sweep plans
@@ -173,7 +174,6 @@ class HorizonExplorer(Explorer):
         self.plans[m] = sweep.horizon_plan(self._full, m)
         self._rows[m] = sweep.sweep_row(self.plans[m], self._full)
         self.table = sweep.sweep_table(self._rows[k] for k in sorted(self._rows))
-        self._stale = True
 
     def _missing(self) -> list[int]:
         """The horizons of the slider not planned yet."""
@@ -186,7 +186,7 @@ class HorizonExplorer(Explorer):
         m = self.controls["horizon"].value
         self._axes = plot_horizon_explorer(self.table, self.plans, m, self.figure.subplots(2, 2))
         self._marks = [line(ax, "chosen") for ax in self._axes]
-        self._stale = False
+        self._drawn = set(self._rows)
         self.plan = self._compute()
         self._redraw()
 
@@ -259,9 +259,9 @@ class HorizonExplorer(Explorer):
         return self.plans[m]
 
     def _redraw(self) -> None:
-        if self._stale:                  # a horizon was added: its lines and dots are new
-            self._replot()
-            return
+        for added in sorted(set(self._rows) - self._drawn):   # planned since the last draw
+            add_horizon(self._axes, self.table, self.plans, added)
+            self._drawn.add(added)
         m = self.controls["horizon"].value
         update_horizon_explorer(self._axes, self.table, self.plans, m)
         self.image.show((
