@@ -264,6 +264,9 @@ def horizon_construction(sizes=(25, 100, 400)) -> list[dict]:
                 explorer = HorizonExplorer(terrain)
                 row[key] = time.perf_counter() - start
                 row[key.replace("_s", "_horizons")] = len(explorer.plans) - 1
+                start = time.perf_counter()      # a horizon the first view has not planned
+                explorer.controls["horizon"].value = 12
+                row[key.replace("_s", "_m12_s")] = time.perf_counter() - start
             finally:
                 horizon_explorer.EAGER_SWEEP_STEPS = eager
         rows.append(row)
@@ -279,11 +282,12 @@ def construction_markdown(rows, horizon_rows=()) -> str:
         lines.append(f"| {r['n']} | {r['new_s']:.2f} | {old} |")
     if horizon_rows:
         lines += ["", "| uneven footfalls n | HorizonExplorer made (s) | horizons planned | "
-                  "baseline: every horizon when made (s) | horizons planned |",
-                  "|---|---|---|---|---|"]
+                  "then m = 12 (s) | baseline: every horizon when made (s) | horizons planned | "
+                  "then m = 12 (s) |", "|---|---|---|---|---|---|---|"]
         for r in horizon_rows:
             lines.append(f"| {r['n']} | {r['new_s']:.2f} | {r['new_horizons']} | "
-                         f"{r['baseline_s']:.2f} | {r['baseline_horizons']} |")
+                         f"{r['new_m12_s']:.2f} | {r['baseline_s']:.2f} | "
+                         f"{r['baseline_horizons']} | {r['baseline_m12_s']:.2f} |")
     lines.append(f"\nLimit: n = 400 made within {CONSTRUCTION_LIMIT_S:.0f} s.")
     return "\n".join(lines)
 
