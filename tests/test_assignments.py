@@ -251,7 +251,8 @@ def test_later_parts_built_on_the_mistake_keep_their_points_and_say_why(course):
         feedback = (course["root"] / "feedback" / "wrong" / name / f"{name}.html").read_text()
         for part in parts:
             assert re.search(re.escape(part) + r"(, hidden test)?: right with correct versions "
-                             r"of [a-z_, ]+ \(the mistake is in an earlier part\)", feedback), part
+                             r"of [a-z_, ]+:\nthe mistake is in an earlier part, so these "
+                             r"points are kept\.", feedback), part
 
 
 def test_exported_csv_gradebook_matches_the_scores(course):

@@ -100,8 +100,9 @@ def _run(ns, source):
 def test_fair_keeps_the_points_of_a_later_part_built_on_a_wrong_earlier_one(capsys):
     ns = _notebook(REGISTER, WRONG_DOUBLE, LATER)
     _run(ns, CHECK_LATER)  # quadruple(3) is 5 with the wrong double: passes on the correct one
-    assert capsys.readouterr().out == ("Part 2: right with correct versions of double (the "
-                                       "mistake is in an earlier part).\n")
+    assert capsys.readouterr().out == ("Part 2: right with correct versions of double:\nthe "
+                                       "mistake is in an earlier part, so these points are "
+                                       "kept.\n")
     assert ns["double"](3) == 4  # the student's own version is back
     assert "__walklib_checks_references__" in ns and ns["quadruple"](3) == 5
 

@@ -223,8 +223,8 @@ def test_a_blank_part_costs_its_own_points_not_those_of_the_parts_built_on_it(gr
     feedback = (graded["root"] / "feedback" / "part4" / A3 / f"{A3}.html").read_text()
     assert "Part 4 (correlation): name 'rho' is not defined." in feedback
     for part in ("Part 5 (shuffle test)", "Part 5 (shuffle test), hidden test"):
-        assert (f"{part}: right with correct versions of human_fluct, model_fluct, pearson, rho "
-                "(the mistake is in an earlier part).") in feedback
+        assert (f"{part}: right with correct versions of human_fluct, model_fluct, pearson, rho:"
+                "\nthe mistake is in an earlier part, so these points are kept.") in feedback
 
 
 def _hidden_lines():

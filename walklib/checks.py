@@ -538,7 +538,8 @@ def fair(test, name: str, where: str, *, uses, own=()) -> None:
     ...     return double(double(x))
     >>> fair(lambda: close(quadruple(1), 4, "quadruple(1)"), "Part 2", where="`quadruple`",
     ...      uses=("double",))
-    Part 2: right with correct versions of double (the mistake is in an earlier part).
+    Part 2: right with correct versions of double:
+    the mistake is in an earlier part, so these points are kept.
     >>> double(1)                           # the student's own version is back
     2
     """
@@ -575,5 +576,5 @@ def fair(test, name: str, where: str, *, uses, own=()) -> None:
         for key in [k for k in namespace if k not in saved]:
             del namespace[key]
         namespace.update(saved)
-    print(f"{name}: right with correct versions of {', '.join(swap)} "
-          "(the mistake is in an earlier part).")
+    print(f"{name}: right with correct versions of {', '.join(swap)}:\n"
+          "the mistake is in an earlier part, so these points are kept.")
