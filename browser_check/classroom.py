@@ -54,8 +54,14 @@ class Server:
 
     def alive(self, ids) -> list:
         """Those of the kernel ids whose process runs (its connection file names the id)."""
-        running = " ".join(" ".join(p.cmdline()) for p in self.kernels() if p.is_running())
-        return [k for k in ids if f"kernel-{k}.json" in running]
+        running = []
+        for p in self.kernels():
+            try:
+                if p.status() != psutil.STATUS_ZOMBIE:
+                    running.append(" ".join(p.cmdline()))
+            except psutil.Error:        # it exited meanwhile (or is a zombie): not running
+                pass
+        return [k for k in ids if f"kernel-{k}.json" in " ".join(running)]
 
     def memory_mb(self) -> float:
         total = 0
