@@ -101,6 +101,15 @@ def test_plan_every_horizon_shows_a_horizon_that_cannot_be_planned_and_keeps_wor
     assert explorer.plan.horizon == 20 and explorer.message.value == explorer.status.value == ""
 
 
+def test_plan_every_horizon_refuses_a_sweep_too_long_to_wait_for(monkeypatch, horizon_plans):
+    explorer = HorizonExplorer(LONG)
+    first = len(horizon_plans)
+    monkeypatch.setattr(sweep, "MAX_SWEEP_STEPS", 1000)
+    explorer.plan_every_horizon()
+    assert "24 other horizons needs" in explorer.message.value
+    assert "smaller max_horizon" in explorer.message.value and len(horizon_plans) == first
+
+
 def test_a_paper_terrain_still_plans_every_horizon_when_made(horizon_plans):
     explorer = HorizonExplorer("P")
     last = explorer.controls["horizon"].max

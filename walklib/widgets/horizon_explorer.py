@@ -196,6 +196,12 @@ class HorizonExplorer(Explorer):
         if not missing:
             return
         cost = sweep.sweep_cost(len(self._full.terrain), missing)
+        if cost.steps > sweep.MAX_SWEEP_STEPS:
+            self.show_error(ValueError(
+                f"planning the {len(missing):,} other horizons needs {cost.describe()}, more "
+                "than the explorer plans at once: move the slider to the horizons you want, "
+                "or make the explorer with a smaller max_horizon"))
+            return
         self.status.value = (f"&#x23F3; planning {len(missing)} horizons "
                              f"({html.escape(cost.describe())})&hellip;")
         refused = []
