@@ -16,6 +16,7 @@ a page) would be most of what it measured. ``browser_check/test_app_server_load.
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import json
 import re
 import struct
@@ -166,5 +167,8 @@ def headless_class(url: str, students: int, timeout: float = 60.0) -> list[Headl
     """``students`` open the app at ``url`` at the same moment, wait for every widget's state,
     then all change the strategy at once and wait for the new figure; then they disconnect."""
     out = [HeadlessStudent() for _ in range(students)]
-    asyncio.run(_class(url, out, timeout))
+    # in a thread of its own: a sync Playwright session of other checks may hold this thread's
+    # event loop (asyncio.run refuses to run inside it)
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        pool.submit(asyncio.run, _class(url, out, timeout)).result()
     return out
