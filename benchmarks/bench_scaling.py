@@ -123,6 +123,16 @@ def extract_baseline(dest: Path, package: str = "walklib", commit: str | None = 
     return dest
 
 
+def import_baseline(dest: Path, commit: str | None = None):
+    """The package ``walklib_old``: ``walklib/`` of ``commit`` (default BASELINE), extracted into
+    ``dest`` (keep it while the module is used) and imported beside the installed walklib."""
+    sys.path.insert(0, str(extract_baseline(dest, "walklib_old", commit)))
+    try:
+        return importlib.import_module("walklib_old")
+    finally:
+        sys.path.pop(0)
+
+
 def run_child(code: str, args, old_dir: Path | None, timeout: float):
     """Run a child script with the new (installed) or old (``old_dir``) walklib: its JSON, or None."""
     env = dict(os.environ)
@@ -292,11 +302,7 @@ def paper_terrains(repeats: int, commit: str | None = None) -> list:
     """Old (``commit``, default BASELINE) and new ``plan(name)`` in one process, interleaved,
     after a warm-up of each; "max abs diff" over the columns both tables have."""
     with tempfile.TemporaryDirectory() as tmp:
-        sys.path.insert(0, str(extract_baseline(Path(tmp), "walklib_old", commit)))
-        try:
-            old = importlib.import_module("walklib_old")
-        finally:
-            sys.path.pop(0)
+        old = import_baseline(Path(tmp), commit)
         import walklib
         rows = []
         for name in walklib.TERRAIN_NAMES:

@@ -154,14 +154,10 @@ def random_heights(count: int, seed: int = 0) -> np.ndarray:
 
 def length_scaling(counts, repeats: int = 1) -> list:
     """Cold sweeps of every horizon, old and new walklib in this process, interleaved."""
-    from bench_scaling import extract_baseline
+    from bench_scaling import import_baseline
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        sys.path.insert(0, str(extract_baseline(Path(tmp), "walklib_old", LENGTH_BASELINE)))
-        try:
-            old = importlib.import_module("walklib_old")
-        finally:
-            sys.path.pop(0)
+        old = import_baseline(Path(tmp), LENGTH_BASELINE)
         for count in counts:
             row = {"heights": count}
             for label, lib in (("old", old), ("new", walklib)):
