@@ -258,6 +258,25 @@ async def close_tab(page, context) -> None:
 KERNEL_ID = "JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId"
 
 
+#: What a page that did not render shows: its kernel, widgets, figures and any error text.
+PAGE_STATE = ("(() => { let k = null; try { k = " + KERNEL_ID + "; } catch (e) {} return {"
+              "kernel: k, explorers: document.querySelectorAll('.walklib-explorer').length, "
+              "figures: document.querySelectorAll('.walklib-figure img').length, "
+              "errors: [...document.querySelectorAll('.jp-OutputArea-output pre, .error')]"
+              ".map(e => e.innerText.slice(0, 200)).slice(0, 3)}; })()")
+
+
+async def _page_state(page) -> str:
+    """:data:`PAGE_STATE` of ``page``, with a screenshot in ``_build/screenshots/``."""
+    from browsing import SCREENSHOTS
+    try:
+        SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+        await page.screenshot(path=str(SCREENSHOTS / f"app-class-unrendered-{id(page)}.png"))
+        return str(await page.evaluate(PAGE_STATE))
+    except Exception as error:  # noqa: BLE001 (a page that is gone says so)
+        return f"unreadable ({type(error).__name__})"
+
+
 async def _first_render(page, url, student: Student, render_timeout_ms: int) -> None:
     """Open the app in ``page`` and wait for its figures; record the student's first render,
     when the page was served and its kernel."""
@@ -277,7 +296,7 @@ async def _student(browser, url, student: Student, opened: asyncio.Barrier, chan
     try:
         await _first_render(page, url, student, render_timeout_ms)
     except Exception as error:  # noqa: BLE001 (recorded, reported by the test)
-        student.error = f"first render: {error}"
+        student.error = f"first render: {error}; the page then: {await _page_state(page)}"
     await opened.wait()          # every student has the page: now all change at once
     if not student.error:
         try:
